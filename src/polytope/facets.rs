@@ -1,0 +1,139 @@
+//! From the simplicial boundary of quickhull to the facets and vertices of the polytope.
+//!
+//! Two adjacent simplices lie in one facet when each one's vertex opposite their shared ridge
+//! lies within `tol` of the other's hyperplane; connected groups of such simplices (union–find)
+//! are the polytope's facets. A merged facet's normal is the normalised sum of its members'
+//! normals and its offset is the largest `normal · v` over its points, so every input point
+//! satisfies every facet to within `tol`. A hull point is a **vertex** iff the normals of the
+//! facets through it span R^d (test with [`RANK_TOL`]): a face centre lies on one facet, an
+//! edge midpoint of a cube on two, and neither is returned.
+
+use super::quickhull::SimplicialHull;
+use super::tolerance::RANK_TOL;
+
+/// Facets and vertices of a full-dimensional hull, in the hull's own coordinates.
+#[derive(Debug, Clone)]
+pub struct MergedFacets {
+    /// Unit outward normals, one per facet.
+    pub normals: Vec<Vec<f64>>,
+    /// Offsets: facet i is normals[i] · x ≤ offsets[i].
+    pub offsets: Vec<f64>,
+    /// Point indices lying on each facet (vertices of its simplices), sorted.
+    pub members: Vec<Vec<u32>>,
+    /// Indices of the extreme points, sorted.
+    pub vertices: Vec<u32>,
+}
+
+fn find(parent: &mut [u32], mut x: u32) -> u32 {
+    while parent[x as usize] != x {
+        let p = parent[x as usize];
+        parent[x as usize] = parent[p as usize];
+        x = p;
+    }
+    x
+}
+
+fn dist(pts: &[f64], d: usize, normal: &[f64], offset: f64, p: u32) -> f64 {
+    let x = &pts[p as usize * d..(p as usize + 1) * d];
+    normal.iter().zip(x).map(|(a, b)| a * b).sum::<f64>() - offset
+}
+
+/// Merge coplanar simplices of `hull` (whose points are `pts`, row-major) and find the vertices.
+pub fn merge(hull: &SimplicialHull, pts: &[f64], tol: f64) -> MergedFacets {
+    let d = hull.dim;
+    let nf = hull.len();
+    let mut parent: Vec<u32> = (0..nf as u32).collect();
+    for f in 0..nf {
+        for j in 0..d {
+            let g = hull.nbrs[f * d + j] as usize;
+            if g <= f {
+                continue;
+            }
+            let pf = hull.facet_verts(f)[j];
+            let slot = (0..d).find(|&s| hull.nbrs[g * d + s] as usize == f);
+            let Some(slot) = slot else { continue };
+            let pg = hull.facet_verts(g)[slot];
+            let coplanar = dist(pts, d, hull.normal(f), hull.offsets[f], pg).abs() <= tol
+                && dist(pts, d, hull.normal(g), hull.offsets[g], pf).abs() <= tol;
+            if coplanar {
+                let (rf, rg) = (find(&mut parent, f as u32), find(&mut parent, g as u32));
+                if rf != rg {
+                    parent[rf.max(rg) as usize] = rf.min(rg);
+                }
+            }
+        }
+    }
+    // groups in order of their smallest simplex: deterministic
+    let mut group_of = vec![u32::MAX; nf];
+    let mut normals: Vec<Vec<f64>> = Vec::new();
+    let mut members: Vec<Vec<u32>> = Vec::new();
+    for f in 0..nf {
+        let r = find(&mut parent, f as u32) as usize;
+        if group_of[r] == u32::MAX {
+            group_of[r] = normals.len() as u32;
+            normals.push(vec![0.0; d]);
+            members.push(Vec::new());
+        }
+        let gi = group_of[r] as usize;
+        group_of[f] = gi as u32;
+        for (s, &x) in normals[gi].iter_mut().zip(hull.normal(f)) {
+            *s += x;
+        }
+        members[gi].extend_from_slice(hull.facet_verts(f));
+    }
+    let mut offsets = Vec::with_capacity(normals.len());
+    for (n, m) in normals.iter_mut().zip(members.iter_mut()) {
+        let nr = n.iter().map(|x| x * x).sum::<f64>().sqrt();
+        n.iter_mut().for_each(|x| *x /= nr);
+        m.sort_unstable();
+        m.dedup();
+        let off = m
+            .iter()
+            .map(|&p| dist(pts, d, n, 0.0, p))
+            .fold(f64::NEG_INFINITY, f64::max);
+        offsets.push(off);
+    }
+    // facets through each hull point
+    let npts = pts.len() / d;
+    let mut incident: Vec<Vec<u32>> = vec![Vec::new(); npts];
+    for (gi, m) in members.iter().enumerate() {
+        for &p in m {
+            incident[p as usize].push(gi as u32);
+        }
+    }
+    let mut vertices = Vec::new();
+    for (p, inc) in incident.iter().enumerate() {
+        if inc.len() >= d && full_rank(inc.iter().map(|&g| normals[g as usize].as_slice()), d) {
+            vertices.push(p as u32);
+        }
+    }
+    MergedFacets {
+        normals,
+        offsets,
+        members,
+        vertices,
+    }
+}
+
+/// Do the unit vectors span R^d? Modified Gram–Schmidt, stopping as soon as rank d is reached.
+pub fn full_rank<'a>(vectors: impl Iterator<Item = &'a [f64]>, d: usize) -> bool {
+    let mut basis: Vec<Vec<f64>> = Vec::with_capacity(d);
+    for v in vectors {
+        let mut r = v.to_vec();
+        for _ in 0..2 {
+            for b in &basis {
+                let c: f64 = b.iter().zip(&r).map(|(x, y)| x * y).sum();
+                r.iter_mut().zip(b).for_each(|(x, y)| *x -= c * y);
+            }
+        }
+        let nr = r.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if nr > RANK_TOL {
+            r.iter_mut().for_each(|x| *x /= nr);
+            basis.push(r);
+            if basis.len() == d {
+                return true;
+            }
+        }
+    }
+    false
+}

@@ -1,0 +1,39 @@
+//! Pontryagin difference P ⊖ Q = {x : x + Q ⊆ P} (the tightening of the paper's constraints).
+//!
+//! Exact from the H-form of P: {x : A x ≤ b − h_Q(Aᵀ), E x = f − E q} — one support value
+//! of Q per facet of P — followed by the redundancy removal of the canonical conversion. If
+//! P is flat, x + Q ⊆ P needs E q to be constant over Q (Q parallel to P's affine hull);
+//! otherwise the difference is empty. P ⊖ P = {0}: the rows become 0-offset, the conversion
+//! recognises them as implicit equalities and returns the point, not the empty set.
+
+use super::error::{PolytopeError, Result};
+use super::hrep::HRep;
+use super::polytope::Polytope;
+use super::tolerance::LP_TOL;
+
+impl Polytope {
+    /// P ⊖ Q. `Err(Empty)` when Q is empty (the difference would be all of R^n).
+    pub fn pontryagin_diff(&self, q: &Polytope) -> Result<Polytope> {
+        self.check_dim(q.dim(), "subtrahend")?;
+        if q.is_empty()? {
+            return Err(PolytopeError::Empty);
+        }
+        let c = self.canonical()?;
+        if c.is_empty() {
+            return Ok(Polytope::empty(self.dim()));
+        }
+        let h = &c.h;
+        let b = if h.n_ineq() > 0 { &h.b - q.support_rows(&h.a)? } else { h.b.clone() };
+        let mut be = h.be.clone();
+        if h.n_eq() > 0 {
+            let hi = q.support_rows(&h.ae)?;
+            let lo = -q.support_rows(&(-&h.ae))?;
+            let spread = (&hi - &lo).amax();
+            if spread > LP_TOL * self.scale()?.max(q.scale()?) {
+                return Ok(Polytope::empty(self.dim()));
+            }
+            be -= (hi + lo) * 0.5;
+        }
+        Ok(Polytope::from_hrep(HRep::with_equalities(h.a.clone(), b, h.ae.clone(), be)?))
+    }
+}

@@ -1,0 +1,452 @@
+//! Quickhull (Barber, Dobkin & Huhdanpaa 1996) for full-dimensional point sets in R^d, d ≥ 2.
+//!
+//! Produces the *simplicial* boundary: every facet has exactly d vertices, its outward unit
+//! normal and offset, and its d neighbours (neighbour j lies across the ridge opposite vertex
+//! j). Merging coplanar simplices into the facets of the polytope is done by
+//! [`super::facets`]. Points within `tol` of a facet's hyperplane are never outside it, so
+//! duplicate and coplanar points do not create facets; the visible region from a new apex
+//! is grown by breadth-first search over neighbours with the same test, so it is always
+//! connected and its horizon is a closed ridge cycle. If numerical trouble still breaks the
+//! ridge matching, [`quickhull`] reports it and the caller retries with a larger tolerance.
+
+use super::error::{PolytopeError, Result};
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// Largest dimension the kernel supports (ridge keys are fixed-size arrays).
+pub const MAX_DIM: usize = 12;
+
+/// The simplicial hull: `nf` facets, each with `dim` vertices, neighbours and a normal.
+#[derive(Debug, Clone)]
+pub struct SimplicialHull {
+    /// Dimension d.
+    pub dim: usize,
+    /// Vertex indices, `dim` per facet.
+    pub verts: Vec<u32>,
+    /// Neighbour facet indices, `dim` per facet; neighbour j is opposite vertex j.
+    pub nbrs: Vec<u32>,
+    /// Outward unit normals, `dim` per facet.
+    pub normals: Vec<f64>,
+    /// Offsets: the facet's hyperplane is normal · x = offset.
+    pub offsets: Vec<f64>,
+    /// A point strictly inside the hull (centroid of the start simplex).
+    pub interior: Vec<f64>,
+}
+
+impl SimplicialHull {
+    /// Number of facets.
+    pub fn len(&self) -> usize {
+        self.offsets.len()
+    }
+    /// True when there are no facets.
+    pub fn is_empty(&self) -> bool {
+        self.offsets.is_empty()
+    }
+    /// Vertices of facet f.
+    pub fn facet_verts(&self, f: usize) -> &[u32] {
+        &self.verts[f * self.dim..(f + 1) * self.dim]
+    }
+    /// Normal of facet f.
+    pub fn normal(&self, f: usize) -> &[f64] {
+        &self.normals[f * self.dim..(f + 1) * self.dim]
+    }
+}
+
+/// FxHash-style mixing for small integer keys: deterministic, no per-process seed.
+#[derive(Default)]
+struct RidgeHasher(u64);
+impl Hasher for RidgeHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0.rotate_left(5) ^ b as u64).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+        }
+    }
+    fn write_u32(&mut self, x: u32) {
+        self.0 = (self.0.rotate_left(5) ^ x as u64).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+}
+type RidgeMap = HashMap<[u32; MAX_DIM], (u32, u32), BuildHasherDefault<RidgeHasher>>;
+
+const DEAD: u32 = u32::MAX;
+
+struct Work<'a> {
+    d: usize,
+    pts: &'a [f64],
+
+    verts: Vec<u32>,
+    nbrs: Vec<u32>,
+    normals: Vec<f64>,
+    offsets: Vec<f64>,
+    alive: Vec<bool>,
+    outside: Vec<Vec<u32>>,
+    mark: Vec<u32>,
+    free: Vec<u32>,
+    interior: Vec<f64>,
+}
+
+/// Convex hull of the `k = pts.len() / d` points (row-major) whose affine hull is all of R^d;
+/// `simplex` names d + 1 affinely independent points to start from.
+pub fn quickhull(pts: &[f64], d: usize, simplex: &[usize], tol: f64) -> Result<SimplicialHull> {
+    if !(2..=MAX_DIM).contains(&d) {
+        return Err(PolytopeError::InvalidArgument(format!(
+            "quickhull supports dimensions 2..={MAX_DIM}, got {d}"
+        )));
+    }
+    assert_eq!(simplex.len(), d + 1, "start simplex must have d + 1 points");
+    let k = pts.len() / d;
+    let mut w = Work {
+        d,
+        pts,
+
+        verts: Vec::new(),
+        nbrs: Vec::new(),
+        normals: Vec::new(),
+        offsets: Vec::new(),
+        alive: Vec::new(),
+        outside: Vec::new(),
+        mark: Vec::new(),
+        free: Vec::new(),
+        interior: vec![0.0; d],
+    };
+    for &s in simplex {
+        for j in 0..d {
+            w.interior[j] += pts[s * d + j] / (d + 1) as f64;
+        }
+    }
+    // Facet i of the simplex omits vertex i; across its ridge opposite s_j lies facet j.
+    for i in 0..=d {
+        let vs: Vec<u32> = (0..=d).filter(|&j| j != i).map(|j| simplex[j] as u32).collect();
+        let ns: Vec<u32> = (0..=d).filter(|&j| j != i).map(|j| j as u32).collect();
+        w.new_facet(&vs, &ns)?;
+    }
+    let mut in_simplex = vec![false; k];
+    for &s in simplex {
+        in_simplex[s] = true;
+    }
+    for (p, &skip) in in_simplex.iter().enumerate() {
+        if skip {
+            continue;
+        }
+        for f in 0..=d {
+            if w.dist(f, p) > tol {
+                w.outside[f].push(p as u32);
+                break;
+            }
+        }
+    }
+    let mut pending: Vec<u32> = (0..=d as u32).collect();
+    let mut stamp: u32 = 0;
+    let mut visible: Vec<u32> = Vec::new();
+    let mut horizon: Vec<(u32, u32)> = Vec::new();
+    let mut created: Vec<u32> = Vec::new();
+    let mut ridges = RidgeMap::default();
+    let mut orphans: Vec<u32> = Vec::new();
+    while let Some(f) = pending.pop() {
+        let f = f as usize;
+        if !w.alive[f] || w.outside[f].is_empty() {
+            continue;
+        }
+        // the apex: the outside point farthest from f
+        let apex = *w.outside[f]
+            .iter()
+            .max_by(|&&a, &&b| w.dist(f, a as usize).total_cmp(&w.dist(f, b as usize)))
+            .expect("non-empty") as usize;
+        stamp = stamp.wrapping_add(2);
+        if stamp == 0 || stamp == 1 {
+            w.mark.iter_mut().for_each(|m| *m = u32::MAX);
+            stamp = 2;
+        }
+        let (vis, invis) = (stamp, stamp + 1);
+        visible.clear();
+        horizon.clear();
+        visible.push(f as u32);
+        w.mark[f] = vis;
+        let mut i = 0;
+        while i < visible.len() {
+            let g = visible[i] as usize;
+            i += 1;
+            for j in 0..d {
+                let nb = w.nbrs[g * d + j] as usize;
+                if w.mark[nb] == vis {
+                    continue;
+                }
+                if w.mark[nb] != invis && w.dist(nb, apex) > tol {
+                    w.mark[nb] = vis;
+                    visible.push(nb as u32);
+                } else {
+                    w.mark[nb] = invis;
+                    horizon.push((g as u32, j as u32));
+                }
+            }
+        }
+        // cone of new facets over the horizon ridges
+        created.clear();
+        ridges.clear();
+        let mut vs = vec![0u32; d];
+        let mut ns = vec![0u32; d];
+        for &(g, j) in &horizon {
+            let (g, j) = (g as usize, j as usize);
+            vs.copy_from_slice(&w.verts[g * d..(g + 1) * d]);
+            vs[j] = apex as u32;
+            let nb = w.nbrs[g * d + j];
+            ns.iter_mut().for_each(|x| *x = DEAD);
+            ns[j] = nb;
+            let nf = w.new_facet(&vs, &ns)?;
+            // the invisible neighbour now faces the new facet
+            let nbu = nb as usize;
+            let slot = (0..d)
+                .find(|&s| w.nbrs[nbu * d + s] == g as u32)
+                .ok_or_else(|| PolytopeError::Numerical("broken adjacency".into()))?;
+            w.nbrs[nbu * d + slot] = nf;
+            // ridges through the apex: opposite each non-apex vertex
+            for s in 0..d {
+                if s == j {
+                    continue;
+                }
+                let mut key = [u32::MAX; MAX_DIM];
+                let mut c = 0;
+                for (t, &v) in vs.iter().enumerate() {
+                    if t != s && t != j {
+                        key[c] = v;
+                        c += 1;
+                    }
+                }
+                key[..c].sort_unstable();
+                match ridges.remove(&key) {
+                    Some((of, os)) => {
+                        w.nbrs[nf as usize * d + s] = of;
+                        w.nbrs[of as usize * d + os as usize] = nf;
+                    }
+                    None => {
+                        ridges.insert(key, (nf, s as u32));
+                    }
+                }
+            }
+            created.push(nf);
+        }
+        if !ridges.is_empty() {
+            return Err(PolytopeError::Numerical(format!(
+                "horizon of {} ridges is not closed ({} unmatched)",
+                horizon.len(),
+                ridges.len()
+            )));
+        }
+        // hand the visible facets' outside points to the new facets
+        orphans.clear();
+        for &g in &visible {
+            let g = g as usize;
+            orphans.append(&mut w.outside[g]);
+            w.alive[g] = false;
+        }
+        for &q in &orphans {
+            let q = q as usize;
+            if q == apex {
+                continue;
+            }
+            for &nf in &created {
+                if w.dist(nf as usize, q) > tol {
+                    w.outside[nf as usize].push(q as u32);
+                    break;
+                }
+            }
+        }
+        for &g in &visible {
+            w.free.push(g);
+        }
+        for &nf in &created {
+            if !w.outside[nf as usize].is_empty() {
+                pending.push(nf);
+            }
+        }
+    }
+    Ok(w.finish())
+}
+
+impl Work<'_> {
+    fn dist(&self, f: usize, p: usize) -> f64 {
+        let d = self.d;
+        let n = &self.normals[f * d..(f + 1) * d];
+        let x = &self.pts[p * d..(p + 1) * d];
+        n.iter().zip(x).map(|(a, b)| a * b).sum::<f64>() - self.offsets[f]
+    }
+
+    fn new_facet(&mut self, vs: &[u32], ns: &[u32]) -> Result<u32> {
+        let d = self.d;
+        let mut normal = [0.0; MAX_DIM];
+        plane_normal(self.pts, d, vs, &mut normal[..d])?;
+        let v0 = &self.pts[vs[0] as usize * d..(vs[0] as usize + 1) * d];
+        let side: f64 = (0..d).map(|j| normal[j] * (self.interior[j] - v0[j])).sum();
+        if side > 0.0 {
+            normal[..d].iter_mut().for_each(|x| *x = -*x);
+        }
+        // offset: mean over the vertices, so no vertex is favoured by rounding
+        let mut off = 0.0;
+        for &v in vs {
+            let x = &self.pts[v as usize * d..(v as usize + 1) * d];
+            off += (0..d).map(|j| normal[j] * x[j]).sum::<f64>();
+        }
+        off /= d as f64;
+        let id = match self.free.pop() {
+            Some(id) => {
+                let i = id as usize;
+                self.verts[i * d..(i + 1) * d].copy_from_slice(vs);
+                self.nbrs[i * d..(i + 1) * d].copy_from_slice(ns);
+                self.normals[i * d..(i + 1) * d].copy_from_slice(&normal[..d]);
+                self.offsets[i] = off;
+                self.alive[i] = true;
+                self.outside[i].clear();
+                id
+            }
+            None => {
+                self.verts.extend_from_slice(vs);
+                self.nbrs.extend_from_slice(ns);
+                self.normals.extend_from_slice(&normal[..d]);
+                self.offsets.push(off);
+                self.alive.push(true);
+                self.outside.push(Vec::new());
+                self.mark.push(0);
+                (self.offsets.len() - 1) as u32
+            }
+        };
+        Ok(id)
+    }
+
+    fn finish(self) -> SimplicialHull {
+        let d = self.d;
+        let mut remap = vec![DEAD; self.alive.len()];
+        let mut n = 0;
+        for (i, &a) in self.alive.iter().enumerate() {
+            if a {
+                remap[i] = n;
+                n += 1;
+            }
+        }
+        let mut out = SimplicialHull {
+            dim: d,
+            verts: Vec::with_capacity(n as usize * d),
+            nbrs: Vec::with_capacity(n as usize * d),
+            normals: Vec::with_capacity(n as usize * d),
+            offsets: Vec::with_capacity(n as usize),
+            interior: self.interior,
+        };
+        for (i, &a) in self.alive.iter().enumerate() {
+            if !a {
+                continue;
+            }
+            out.verts.extend_from_slice(&self.verts[i * d..(i + 1) * d]);
+            out.nbrs
+                .extend(self.nbrs[i * d..(i + 1) * d].iter().map(|&g| remap[g as usize]));
+            out.normals.extend_from_slice(&self.normals[i * d..(i + 1) * d]);
+            out.offsets.push(self.offsets[i]);
+        }
+        out
+    }
+}
+
+/// Unit normal of the hyperplane through the d points `vs` (row-major coordinates in `pts`):
+/// the last column of Q in the Householder QR of the d × (d − 1) matrix of edge vectors.
+fn plane_normal(pts: &[f64], d: usize, vs: &[u32], out: &mut [f64]) -> Result<()> {
+    let p = |v: u32, j: usize| pts[v as usize * d + j];
+    if d == 2 {
+        let (ex, ey) = (p(vs[1], 0) - p(vs[0], 0), p(vs[1], 1) - p(vs[0], 1));
+        let nr = ex.hypot(ey);
+        if nr == 0.0 {
+            return Err(PolytopeError::Numerical("degenerate edge".into()));
+        }
+        out[0] = -ey / nr;
+        out[1] = ex / nr;
+        return Ok(());
+    }
+    if d == 3 {
+        let e1: [f64; 3] = std::array::from_fn(|j| p(vs[1], j) - p(vs[0], j));
+        let e2: [f64; 3] = std::array::from_fn(|j| p(vs[2], j) - p(vs[0], j));
+        let c = [
+            e1[1] * e2[2] - e1[2] * e2[1],
+            e1[2] * e2[0] - e1[0] * e2[2],
+            e1[0] * e2[1] - e1[1] * e2[0],
+        ];
+        let nr = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+        if nr == 0.0 || !nr.is_finite() {
+            return Err(PolytopeError::Numerical("degenerate triangle".into()));
+        }
+        out.iter_mut().zip(c).for_each(|(o, x)| *o = x / nr);
+        return Ok(());
+    }
+    // a[r][c]: row r (coordinate), column c (edge)
+    let m = d - 1;
+    let mut a = [[0.0f64; MAX_DIM]; MAX_DIM];
+    for c in 0..m {
+        for r in 0..d {
+            a[r][c] = p(vs[c + 1], r) - p(vs[0], r);
+        }
+    }
+    let mut refl = [[0.0f64; MAX_DIM]; MAX_DIM];
+    for c in 0..m {
+        let norm: f64 = (c..d).map(|r| a[r][c] * a[r][c]).sum::<f64>().sqrt();
+        if norm == 0.0 || !norm.is_finite() {
+            return Err(PolytopeError::Numerical("degenerate simplex".into()));
+        }
+        let alpha = if a[c][c] > 0.0 { -norm } else { norm };
+        let v = &mut refl[c];
+        for r in c..d {
+            v[r] = a[r][c];
+        }
+        v[c] -= alpha;
+        let vn: f64 = (c..d).map(|r| v[r] * v[r]).sum::<f64>().sqrt();
+        for x in v[c..d].iter_mut() {
+            *x /= vn;
+        }
+        let v = refl[c];
+        for cc in c + 1..m {
+            let dot: f64 = (c..d).map(|r| v[r] * a[r][cc]).sum();
+            for r in c..d {
+                a[r][cc] -= 2.0 * dot * v[r];
+            }
+        }
+    }
+    // Q e_{d-1} = H_0 H_1 … H_{m-1} e_{d-1}
+    let mut q = [0.0f64; MAX_DIM];
+    q[d - 1] = 1.0;
+    for c in (0..m).rev() {
+        let v = &refl[c];
+        let dot: f64 = (c..d).map(|r| v[r] * q[r]).sum();
+        for r in c..d {
+            q[r] -= 2.0 * dot * v[r];
+        }
+    }
+    let nr: f64 = q[..d].iter().map(|x| x * x).sum::<f64>().sqrt();
+    out.iter_mut().zip(&q[..d]).for_each(|(o, x)| *o = x / nr);
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn square_with_centre() {
+        let pts = [0., 0., 1., 0., 1., 1., 0., 1., 0.5, 0.5];
+        let h = quickhull(&pts, 2, &[0, 1, 2], 1e-12).unwrap();
+        assert_eq!(h.len(), 4);
+        for f in 0..h.len() {
+            for p in 0..5 {
+                let x = &pts[p * 2..p * 2 + 2];
+                let dist: f64 = h.normal(f).iter().zip(x).map(|(a, b)| a * b).sum::<f64>()
+                    - h.offsets[f];
+                assert!(dist <= 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn normal_general_dim_matches_cross_product() {
+        // the 4-D routine on a hyperplane x3 = 0 through 4 points
+        let pts = [0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0.];
+        let mut n = [0.0; 4];
+        plane_normal(&pts, 4, &[0, 1, 2, 3], &mut n).unwrap();
+        assert!((n[3].abs() - 1.0).abs() < 1e-15 && n[0].abs() + n[1].abs() + n[2].abs() < 1e-15);
+    }
+}
