@@ -77,21 +77,32 @@ fn show(p: &Path) -> String {
 }
 
 fn load(path: &Path) -> Result<SetFile, CliError> {
-    read_set(path).map_err(|source| CliError::Read { path: show(path), source })
+    read_set(path).map_err(|source| CliError::Read {
+        path: show(path),
+        source,
+    })
 }
 
 fn as_polytope(path: &Path, s: &SetFile, limits: &ZonotopeLimits) -> Result<Polytope, CliError> {
-    let p = s.to_polytope(limits).map_err(|source| CliError::Input { path: show(path), source })?;
+    let p = s.to_polytope(limits).map_err(|source| CliError::Input {
+        path: show(path),
+        source,
+    })?;
     // force the conversion here, so that an unbounded or broken input is blamed on its file
-    p.canonical().map_err(|source| CliError::Input { path: show(path), source })?;
+    p.canonical().map_err(|source| CliError::Input {
+        path: show(path),
+        source,
+    })?;
     Ok(p)
 }
 
 fn check_output(path: &Path) -> Result<(), CliError> {
-    FileFormat::from_path(path).map(|_| ()).map_err(|e| CliError::Write {
-        path: show(path),
-        source: e.into(),
-    })
+    FileFormat::from_path(path)
+        .map(|_| ())
+        .map_err(|e| CliError::Write {
+            path: show(path),
+            source: e.into(),
+        })
 }
 
 fn same_dim(a: &Path, da: usize, b: &Path, db: usize) -> Result<(), CliError> {
@@ -110,30 +121,47 @@ fn same_dim(a: &Path, da: usize, b: &Path, db: usize) -> Result<(), CliError> {
 }
 
 fn save(path: &Path, p: &Polytope, z: Option<&Zonotope>) -> Result<(), CliError> {
-    write_set(path, p, z).map_err(|source| CliError::Write { path: show(path), source })
+    write_set(path, p, z).map_err(|source| CliError::Write {
+        path: show(path),
+        source,
+    })
 }
 
 fn op<T>(name: &str, r: Result<T, PolytopeError>) -> Result<T, CliError> {
-    r.map_err(|source| CliError::Op { op: name.into(), source })
+    r.map_err(|source| CliError::Op {
+        op: name.into(),
+        source,
+    })
 }
 
 /// Run one `poly` subcommand.
 pub fn run(cmd: PolyCommand, out: &mut dyn std::io::Write) -> Result<(), CliError> {
     let limits = ZonotopeLimits::default();
     match cmd {
-        PolyCommand::Convert { input, output, max_facets } => {
+        PolyCommand::Convert {
+            input,
+            output,
+            max_facets,
+        } => {
             check_output(&output)?;
             let s = load(&input)?;
             let lim = ZonotopeLimits { max_facets };
             let p = as_polytope(&input, &s, &lim)?;
-            let z = match &s { SetFile::Zonotope(z) => Some(z), _ => None };
+            let z = match &s {
+                SetFile::Zonotope(z) => Some(z),
+                _ => None,
+            };
             save(&output, &p, z)
         }
         PolyCommand::Minkowski(x) => run_binary("minkowski", &x),
         PolyCommand::Pontryagin(x) => run_binary("pontryagin", &x),
         PolyCommand::Intersect(x) => run_binary("intersect", &x),
         PolyCommand::Hull(x) => run_binary("hull", &x),
-        PolyCommand::Map { input, matrix, output } => {
+        PolyCommand::Map {
+            input,
+            matrix,
+            output,
+        } => {
             check_output(&output)?;
             let s = load(&input)?;
             let m = read_matrix(&matrix, s.dim())?;
@@ -150,7 +178,11 @@ pub fn run(cmd: PolyCommand, out: &mut dyn std::io::Write) -> Result<(), CliErro
                 }
             }
         }
-        PolyCommand::Project { input, dims, output } => {
+        PolyCommand::Project {
+            input,
+            dims,
+            output,
+        } => {
             check_output(&output)?;
             let s = load(&input)?;
             let p = as_polytope(&input, &s, &limits)?;
@@ -196,13 +228,17 @@ fn run_binary(name: &str, args: &BinaryArgs) -> Result<(), CliError> {
 fn read_matrix(path: &Path, cols: usize) -> Result<DMatrix<f64>, CliError> {
     let bad = |problem: String| CliError::Usage(format!("{}: {problem}", show(path)));
     let text = std::fs::read_to_string(path).map_err(|e| bad(format!("cannot read: {e}")))?;
-    let rows: Vec<Vec<f64>> = serde_json::from_str(&text).map_err(|e| bad(format!("malformed matrix JSON (an array of rows): {e}")))?;
+    let rows: Vec<Vec<f64>> = serde_json::from_str(&text)
+        .map_err(|e| bad(format!("malformed matrix JSON (an array of rows): {e}")))?;
     if rows.is_empty() {
         return Err(bad("the matrix has no rows".into()));
     }
     for (i, r) in rows.iter().enumerate() {
         if r.len() != cols {
-            return Err(bad(format!("row {i} has {} entries, the set is {cols}-D", r.len())));
+            return Err(bad(format!(
+                "row {i} has {} entries, the set is {cols}-D",
+                r.len()
+            )));
         }
         if let Some(j) = r.iter().position(|x| !x.is_finite()) {
             return Err(bad(format!("entry [{i}][{j}] is not finite")));
@@ -241,7 +277,10 @@ pub struct Info {
 }
 
 fn info(path: &Path, s: &SetFile, limits: &ZonotopeLimits) -> Result<Info, CliError> {
-    let input_err = |source| CliError::Input { path: show(path), source };
+    let input_err = |source| CliError::Input {
+        path: show(path),
+        source,
+    };
     let p = s.to_polytope(limits).map_err(input_err)?;
     let dim = p.dim();
     let mut info = Info {

@@ -7,8 +7,10 @@
 
 use crate::polytope::{HRep, Polytope, PolytopeError, Zonotope, ZonotopeLimits};
 use nalgebra::{DMatrix, DVector};
-use tubesynth_runtime::schema::{FileFormat, HFile, PolytopeFile, SchemaError, ZFile, POLYTOPE_FORMAT, POLYTOPE_VERSION};
 use std::path::Path;
+use tubesynth_runtime::schema::{
+    FileFormat, HFile, PolytopeFile, SchemaError, ZFile, POLYTOPE_FORMAT, POLYTOPE_VERSION,
+};
 
 /// A set read from a file.
 #[derive(Debug, Clone)]
@@ -64,7 +66,10 @@ pub fn file_to_set(f: &PolytopeFile) -> Result<SetFile, ReadError> {
     if let Some(z) = &f.z {
         let m = z.generators[0].len();
         let g = rows_to_matrix(&z.generators, m);
-        return Ok(SetFile::Zonotope(Zonotope::new(DVector::from_column_slice(&z.center), g)?));
+        return Ok(SetFile::Zonotope(Zonotope::new(
+            DVector::from_column_slice(&z.center),
+            g,
+        )?));
     }
     let from_h = f.h.as_ref().map(|h| -> Result<Polytope, PolytopeError> {
         let hr = HRep::with_equalities(
@@ -108,7 +113,11 @@ pub fn set_to_file(p: &Polytope, z: Option<&Zonotope>) -> Result<PolytopeFile, P
         ae: matrix_to_rows(&c.h.ae),
         be: c.h.be.iter().copied().collect(),
     };
-    let v = c.vertices.column_iter().map(|col| col.iter().copied().collect()).collect();
+    let v = c
+        .vertices
+        .column_iter()
+        .map(|col| col.iter().copied().collect())
+        .collect();
     let z = z.map(|z| ZFile {
         center: z.center().iter().copied().collect(),
         generators: matrix_to_rows(z.generators()),

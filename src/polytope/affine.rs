@@ -157,7 +157,8 @@ mod tests {
 
     #[test]
     fn segment_in_r4_is_one_dimensional() {
-        let p = DMatrix::from_column_slice(4, 3, &[0., 0., 0., 0., 1., 1., 0., 0., 0.5, 0.5, 0., 0.]);
+        let p =
+            DMatrix::from_column_slice(4, 3, &[0., 0., 0., 0., 1., 1., 0., 0., 0.5, 0.5, 0., 0.]);
         let f = affine_frame(&p, 1e-12);
         assert_eq!(f.rank(), 1);
         assert_eq!(f.complement.ncols(), 3);
@@ -168,7 +169,13 @@ mod tests {
 
     #[test]
     fn simplex_is_full_rank() {
-        let p = DMatrix::from_column_slice(3, 5, &[0., 0., 0., 1., 0., 0., 0., 1., 0., 0., 0., 1., 0.2, 0.2, 0.2]);
+        let p = DMatrix::from_column_slice(
+            3,
+            5,
+            &[
+                0., 0., 0., 1., 0., 0., 0., 1., 0., 0., 0., 1., 0.2, 0.2, 0.2,
+            ],
+        );
         let f = affine_frame(&p, 1e-12);
         assert_eq!(f.rank(), 3);
         assert_eq!(f.complement.ncols(), 0);

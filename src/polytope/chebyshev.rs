@@ -32,7 +32,11 @@ impl Polytope {
         let h = &c.h;
         if h.n_ineq() == 0 {
             // a point
-            return Ok(ChebyshevBall { center: c.vertices.column(0).into_owned(), radius: 0.0, relative_radius: 0.0 });
+            return Ok(ChebyshevBall {
+                center: c.vertices.column(0).into_owned(),
+                radius: 0.0,
+                relative_radius: 0.0,
+            });
         }
         let mut a = DMatrix::zeros(h.n_ineq(), n + 1);
         for i in 0..h.n_ineq() {

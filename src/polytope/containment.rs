@@ -40,7 +40,9 @@ impl Polytope {
         if c.is_empty() {
             return Ok(false);
         }
-        Ok(vo.column_iter().all(|v| c.h.violation(&v.into_owned()) <= tol))
+        Ok(vo
+            .column_iter()
+            .all(|v| c.h.violation(&v.into_owned()) <= tol))
     }
 
     /// Is `other` ⊆ `self` up to [`SET_TOL`] relative to the scale of both?
@@ -73,7 +75,14 @@ impl Polytope {
         let n = self.dim();
         let p = DMatrix::identity(n, n) * 2.0;
         let q: Vec<f64> = x.iter().map(|v| -2.0 * v).collect();
-        match solve(Some(&p), &q, &c.h.a, c.h.b.as_slice(), &c.h.ae, c.h.be.as_slice())? {
+        match solve(
+            Some(&p),
+            &q,
+            &c.h.a,
+            c.h.b.as_slice(),
+            &c.h.ae,
+            c.h.be.as_slice(),
+        )? {
             LpStatus::Optimal { value, .. } => Ok((value + x.norm_squared()).max(0.0).sqrt()),
             other => Err(PolytopeError::Solver(format!("distance QP: {other:?}"))),
         }

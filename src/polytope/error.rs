@@ -24,7 +24,9 @@ pub enum PolytopeError {
     #[error("non-finite number in {0}")]
     NonFinite(String),
     /// The H-set has a non-zero recession cone, so it is not a polytope.
-    #[error("the H-set is unbounded (a recession direction exists), a bounded polytope is required")]
+    #[error(
+        "the H-set is unbounded (a recession direction exists), a bounded polytope is required"
+    )]
     Unbounded,
     /// The operation is undefined for the empty set (e.g. Chebyshev centre).
     #[error("the set is empty")]

@@ -104,8 +104,12 @@ impl HRep {
 
     /// Largest violation of any row at `x` (≤ 0 inside; equalities count in absolute value).
     pub fn violation(&self, x: &DVector<f64>) -> f64 {
-        let ineq = (&self.a * x - &self.b).iter().fold(f64::NEG_INFINITY, |m, &v| m.max(v));
-        let eq = (&self.ae * x - &self.be).iter().fold(f64::NEG_INFINITY, |m, &v| m.max(v.abs()));
+        let ineq = (&self.a * x - &self.b)
+            .iter()
+            .fold(f64::NEG_INFINITY, |m, &v| m.max(v));
+        let eq = (&self.ae * x - &self.be)
+            .iter()
+            .fold(f64::NEG_INFINITY, |m, &v| m.max(v.abs()));
         ineq.max(eq)
     }
 

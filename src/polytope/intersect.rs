@@ -50,13 +50,23 @@ impl Polytope {
                 k += 1;
             }
         }
-        let (fp, fq) = (cp.frame.as_ref().expect("non-empty"), cq.frame.as_ref().expect("non-empty"));
+        let (fp, fq) = (
+            cp.frame.as_ref().expect("non-empty"),
+            cq.frame.as_ref().expect("non-empty"),
+        );
         let frame = AffineFrame {
             origin: cat(&fp.origin, &fq.origin),
             basis: block(&fp.basis, &fq.basis),
             complement: block(&fp.complement, &fq.complement),
             simplex: vec![],
         };
-        Ok(Polytope::from_canonical(n + m, Canonical { h, vertices, frame: Some(frame) }))
+        Ok(Polytope::from_canonical(
+            n + m,
+            Canonical {
+                h,
+                vertices,
+                frame: Some(frame),
+            },
+        ))
     }
 }

@@ -146,8 +146,18 @@ mod tests {
         // distance² from (2, 0) to the unit box: min |x - v|² = xᵀx - 2vᵀx + vᵀv
         let a = DMatrix::from_row_slice(4, 2, &[1., 0., 0., 1., -1., 0., 0., -1.]);
         let p = DMatrix::identity(2, 2) * 2.0;
-        let s = solve(Some(&p), &[-4., 0.], &a, &[1.; 4], &DMatrix::zeros(0, 2), &[]).unwrap();
-        let LpStatus::Optimal { x, value } = s else { panic!() };
+        let s = solve(
+            Some(&p),
+            &[-4., 0.],
+            &a,
+            &[1.; 4],
+            &DMatrix::zeros(0, 2),
+            &[],
+        )
+        .unwrap();
+        let LpStatus::Optimal { x, value } = s else {
+            panic!()
+        };
         assert!((x[0] - 1.0).abs() < 1e-7 && x[1].abs() < 1e-7);
         assert!((value + 4.0 - 1.0).abs() < 1e-7); // value + vᵀv = 1
     }

@@ -17,6 +17,8 @@ use std::sync::{Arc, OnceLock};
 #[derive(Debug, Clone)]
 enum Source {
     Empty,
+    /// Built from a canonical form that is already in the cache.
+    Canonical,
     Points(DMatrix<f64>),
     Halfspaces(HRep),
 }
@@ -81,13 +83,17 @@ impl Polytope {
 
     /// A polytope whose minimal H and V are already known (trusted, e.g. from a zonotope).
     pub(crate) fn from_canonical(dim: usize, c: Canonical) -> Self {
-        let p = Self::with(dim, Source::Empty);
+        let p = Self::with(dim, Source::Canonical);
         let _ = p.canon.set(Ok(Arc::new(c)));
         p
     }
 
     fn with(dim: usize, source: Source) -> Self {
-        Self { dim, source, canon: OnceLock::new() }
+        Self {
+            dim,
+            source,
+            canon: OnceLock::new(),
+        }
     }
 
     /// Ambient dimension n.
@@ -100,6 +106,7 @@ impl Polytope {
         let c = self.canon.get_or_init(|| {
             match &self.source {
                 Source::Empty => Ok(Canonical::empty(self.dim)),
+                Source::Canonical => unreachable!("the canonical form is set at construction"),
                 Source::Points(p) => hull_of_points(p),
                 Source::Halfspaces(h) => canonical_from_h(h),
             }
@@ -126,7 +133,7 @@ impl Polytope {
         match &self.source {
             Source::Empty => Ok(true),
             Source::Points(_) => Ok(false),
-            Source::Halfspaces(_) => Ok(self.canonical()?.is_empty()),
+            Source::Halfspaces(_) | Source::Canonical => Ok(self.canonical()?.is_empty()),
         }
     }
 
@@ -204,7 +211,11 @@ impl Polytope {
         if got == self.dim {
             Ok(())
         } else {
-            Err(PolytopeError::DimensionMismatch { what: what.into(), expected: self.dim, got })
+            Err(PolytopeError::DimensionMismatch {
+                what: what.into(),
+                expected: self.dim,
+                got,
+            })
         }
     }
 }

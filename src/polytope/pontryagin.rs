@@ -11,6 +11,10 @@ use super::hrep::HRep;
 use super::polytope::Polytope;
 use super::tolerance::LP_TOL;
 
+/// Offsets bᵢ − h_Q(aᵢ) within this many ulps of |bᵢ| + |h_Q(aᵢ)| are rounding noise and set
+/// to 0: the facets of P and the support of Q = P are computed along different paths.
+const SNAP_ULPS: f64 = 64.0;
+
 impl Polytope {
     /// P ⊖ Q. `Err(Empty)` when Q is empty (the difference would be all of R^n).
     pub fn pontryagin_diff(&self, q: &Polytope) -> Result<Polytope> {
@@ -23,7 +27,19 @@ impl Polytope {
             return Ok(Polytope::empty(self.dim()));
         }
         let h = &c.h;
-        let b = if h.n_ineq() > 0 { &h.b - q.support_rows(&h.a)? } else { h.b.clone() };
+        let mut b = h.b.clone();
+        if h.n_ineq() > 0 {
+            let hq = q.support_rows(&h.a)?;
+            for (bi, &hi) in b.iter_mut().zip(hq.iter()) {
+                // a difference within rounding of its operands is 0 (so that P ⊖ P = {0})
+                let d = *bi - hi;
+                *bi = if d.abs() <= SNAP_ULPS * f64::EPSILON * (bi.abs() + hi.abs()) {
+                    0.0
+                } else {
+                    d
+                };
+            }
+        }
         let mut be = h.be.clone();
         if h.n_eq() > 0 {
             let hi = q.support_rows(&h.ae)?;
@@ -34,6 +50,11 @@ impl Polytope {
             }
             be -= (hi + lo) * 0.5;
         }
-        Ok(Polytope::from_hrep(HRep::with_equalities(h.a.clone(), b, h.ae.clone(), be)?))
+        Ok(Polytope::from_hrep(HRep::with_equalities(
+            h.a.clone(),
+            b,
+            h.ae.clone(),
+            be,
+        )?))
     }
 }

@@ -67,8 +67,34 @@ impl Hasher for RidgeHasher {
     fn write_u32(&mut self, x: u32) {
         self.0 = (self.0.rotate_left(5) ^ x as u64).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
     }
+    fn write_u128(&mut self, x: u128) {
+        let m = (x as u64) ^ ((x >> 64) as u64).rotate_left(29);
+        self.0 = (self.0.rotate_left(5) ^ m).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
 }
-type RidgeMap = HashMap<[u32; MAX_DIM], (u32, u32), BuildHasherDefault<RidgeHasher>>;
+/// The d − 2 non-apex vertices of a ridge through the apex, sorted, packed: up to four ids
+/// (d ≤ 6) in one u128 — the common case — else the full array.
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+enum RidgeKey {
+    Packed(u128),
+    Long([u32; MAX_DIM]),
+}
+impl RidgeKey {
+    fn new(ids: &[u32]) -> Self {
+        if ids.len() <= 4 {
+            let mut k: u128 = 0;
+            for &x in ids {
+                k = (k << 32) | x as u128;
+            }
+            RidgeKey::Packed(k)
+        } else {
+            let mut a = [u32::MAX; MAX_DIM];
+            a[..ids.len()].copy_from_slice(ids);
+            RidgeKey::Long(a)
+        }
+    }
+}
+type RidgeMap = HashMap<RidgeKey, (u32, u32), BuildHasherDefault<RidgeHasher>>;
 
 const DEAD: u32 = u32::MAX;
 
@@ -118,7 +144,10 @@ pub fn quickhull(pts: &[f64], d: usize, simplex: &[usize], tol: f64) -> Result<S
     }
     // Facet i of the simplex omits vertex i; across its ridge opposite s_j lies facet j.
     for i in 0..=d {
-        let vs: Vec<u32> = (0..=d).filter(|&j| j != i).map(|j| simplex[j] as u32).collect();
+        let vs: Vec<u32> = (0..=d)
+            .filter(|&j| j != i)
+            .map(|j| simplex[j] as u32)
+            .collect();
         let ns: Vec<u32> = (0..=d).filter(|&j| j != i).map(|j| j as u32).collect();
         w.new_facet(&vs, &ns)?;
     }
@@ -215,6 +244,7 @@ pub fn quickhull(pts: &[f64], d: usize, simplex: &[usize], tol: f64) -> Result<S
                     }
                 }
                 key[..c].sort_unstable();
+                let key = RidgeKey::new(&key[..c]);
                 match ridges.remove(&key) {
                     Some((of, os)) => {
                         w.nbrs[nf as usize * d + s] = of;
@@ -246,11 +276,16 @@ pub fn quickhull(pts: &[f64], d: usize, simplex: &[usize], tol: f64) -> Result<S
             if q == apex {
                 continue;
             }
+            // the best new facet (largest distance): the apex chosen later is then truly far
+            let mut best = (tol, u32::MAX);
             for &nf in &created {
-                if w.dist(nf as usize, q) > tol {
-                    w.outside[nf as usize].push(q as u32);
-                    break;
+                let dq = w.dist(nf as usize, q);
+                if dq > best.0 {
+                    best = (dq, nf);
                 }
+            }
+            if best.1 != u32::MAX {
+                w.outside[best.1 as usize].push(q as u32);
             }
         }
         for &g in &visible {
@@ -337,9 +372,13 @@ impl Work<'_> {
                 continue;
             }
             out.verts.extend_from_slice(&self.verts[i * d..(i + 1) * d]);
-            out.nbrs
-                .extend(self.nbrs[i * d..(i + 1) * d].iter().map(|&g| remap[g as usize]));
-            out.normals.extend_from_slice(&self.normals[i * d..(i + 1) * d]);
+            out.nbrs.extend(
+                self.nbrs[i * d..(i + 1) * d]
+                    .iter()
+                    .map(|&g| remap[g as usize]),
+            );
+            out.normals
+                .extend_from_slice(&self.normals[i * d..(i + 1) * d]);
             out.offsets.push(self.offsets[i]);
         }
         out
@@ -371,6 +410,23 @@ fn plane_normal(pts: &[f64], d: usize, vs: &[u32], out: &mut [f64]) -> Result<()
         let nr = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
         if nr == 0.0 || !nr.is_finite() {
             return Err(PolytopeError::Numerical("degenerate triangle".into()));
+        }
+        out.iter_mut().zip(c).for_each(|(o, x)| *o = x / nr);
+        return Ok(());
+    }
+    if d == 4 {
+        // generalised cross product: nᵢ = (−1)ⁱ det(E without column i), E the 3 × 4 edges
+        let e: [[f64; 4]; 3] =
+            std::array::from_fn(|r| std::array::from_fn(|j| p(vs[r + 1], j) - p(vs[0], j)));
+        let det3 = |c0: usize, c1: usize, c2: usize| {
+            e[0][c0] * (e[1][c1] * e[2][c2] - e[1][c2] * e[2][c1])
+                - e[0][c1] * (e[1][c0] * e[2][c2] - e[1][c2] * e[2][c0])
+                + e[0][c2] * (e[1][c0] * e[2][c1] - e[1][c1] * e[2][c0])
+        };
+        let c = [det3(1, 2, 3), -det3(0, 2, 3), det3(0, 1, 3), -det3(0, 1, 2)];
+        let nr = c.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if nr == 0.0 || !nr.is_finite() {
+            return Err(PolytopeError::Numerical("degenerate simplex".into()));
         }
         out.iter_mut().zip(c).for_each(|(o, x)| *o = x / nr);
         return Ok(());
@@ -434,8 +490,8 @@ mod tests {
         for f in 0..h.len() {
             for p in 0..5 {
                 let x = &pts[p * 2..p * 2 + 2];
-                let dist: f64 = h.normal(f).iter().zip(x).map(|(a, b)| a * b).sum::<f64>()
-                    - h.offsets[f];
+                let dist: f64 =
+                    h.normal(f).iter().zip(x).map(|(a, b)| a * b).sum::<f64>() - h.offsets[f];
                 assert!(dist <= 1e-12);
             }
         }
@@ -444,7 +500,9 @@ mod tests {
     #[test]
     fn normal_general_dim_matches_cross_product() {
         // the 4-D routine on a hyperplane x3 = 0 through 4 points
-        let pts = [0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0.];
+        let pts = [
+            0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0.,
+        ];
         let mut n = [0.0; 4];
         plane_normal(&pts, 4, &[0, 1, 2, 3], &mut n).unwrap();
         assert!((n[3].abs() - 1.0).abs() < 1e-15 && n[0].abs() + n[1].abs() + n[2].abs() < 1e-15);

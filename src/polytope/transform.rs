@@ -46,7 +46,14 @@ impl Polytope {
         }
         let mut frame = c.frame.clone().expect("non-empty");
         frame.origin += t;
-        Ok(Polytope::from_canonical(self.dim(), Canonical { h, vertices, frame: Some(frame) }))
+        Ok(Polytope::from_canonical(
+            self.dim(),
+            Canonical {
+                h,
+                vertices,
+                frame: Some(frame),
+            },
+        ))
     }
 
     /// s P for a scalar s (s = 0 gives {0}; s < 0 reflects).
@@ -61,19 +68,30 @@ impl Polytope {
         if s <= 0.0 {
             return Polytope::from_points(&c.vertices * s);
         }
-        let h = HRep { a: c.h.a.clone(), b: &c.h.b * s, ae: c.h.ae.clone(), be: &c.h.be * s };
+        let h = HRep {
+            a: c.h.a.clone(),
+            b: &c.h.b * s,
+            ae: c.h.ae.clone(),
+            be: &c.h.be * s,
+        };
         let mut frame = c.frame.clone().expect("non-empty");
         frame.origin *= s;
         Ok(Polytope::from_canonical(
             self.dim(),
-            Canonical { h, vertices: &c.vertices * s, frame: Some(frame) },
+            Canonical {
+                h,
+                vertices: &c.vertices * s,
+                frame: Some(frame),
+            },
         ))
     }
 
     /// Projection onto the coordinates `dims` (in that order; each index < n).
     pub fn project(&self, dims: &[usize]) -> Result<Polytope> {
         if dims.is_empty() {
-            return Err(PolytopeError::InvalidArgument("projection onto no coordinates".into()));
+            return Err(PolytopeError::InvalidArgument(
+                "projection onto no coordinates".into(),
+            ));
         }
         if let Some(&bad) = dims.iter().find(|&&d| d >= self.dim()) {
             return Err(PolytopeError::InvalidArgument(format!(

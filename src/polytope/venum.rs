@@ -13,16 +13,70 @@
 //!    which restores full accuracy at vertices of nearly parallel facets.
 //!
 //! A primal violation relates to a dual distance by `sᵢ/β · (ν·wᵢ − β)`, i.e. roughly R² times
-//! it, R the distance from c to the farthest vertex; the dual tolerance is scaled accordingly.
+//! it, R the distance from c to the farthest vertex; the rows are rescaled to max |bᵢ| = 1
+//! first, so R is of order 1 unless the set is very thin.
 
 use super::affine::{affine_frame, orthonormal_complement, AffineFrame};
 use super::canonical::Canonical;
 use super::error::{PolytopeError, Result};
+use super::facets::full_rank;
 use super::hrep::HRep;
 use super::hull::{full_hull, lift_rows};
 use super::lp::{solve, LpStatus};
 use super::tolerance::{DIST_TOL, DUP_TOL, FLAT_TOL, LP_TOL, MIN_SCALE};
 use nalgebra::{DMatrix, DVector};
+
+/// Refined vertices closer than this (relative to the rescaled set, whose rows have
+/// max |bᵢ| = 1) are one vertex.
+const VERTEX_MERGE_TOL: f64 = 1e-9;
+
+/// A row is active at a vertex when its residual is within this (relative to the rescaled
+/// set, max |bᵢ| = 1).
+const ACTIVE_TOL: f64 = 1e-10;
+
+/// Least-squares solution of the rows `idx` taken as equalities, accepted when it moves y by
+/// little and satisfies those rows to rounding (so inconsistent systems leave y unchanged).
+fn refine(rows: &[(&DVector<f64>, f64)], idx: &[usize], q: usize, y: &mut DVector<f64>) -> bool {
+    if idx.len() < q {
+        return false;
+    }
+    let a = DMatrix::from_fn(idx.len(), q, |i, j| rows[idx[i]].0[j]);
+    let b = DVector::from_fn(idx.len(), |i, _| rows[idx[i]].1);
+    match a.clone().svd(true, true).solve(&b, 1e-14) {
+        Ok(sol) if (&sol - &*y).amax() <= 1e-6 && (&a * &sol - &b).amax() <= 1e-3 * ACTIVE_TOL => {
+            *y = sol;
+            true
+        }
+        _ => false,
+    }
+}
+
+/// Rows active at y.
+fn active_rows(rows: &[(&DVector<f64>, f64)], y: &DVector<f64>) -> Vec<usize> {
+    (0..rows.len())
+        .filter(|&i| rows[i].0.dot(y) - rows[i].1 >= -ACTIVE_TOL)
+        .collect()
+}
+
+/// Do the vertices `idx` span an affine flat of dimension q − 1?
+fn spans_flat(idx: &[usize], verts: &[DVector<f64>], q: usize) -> bool {
+    if idx.len() < q {
+        return false;
+    }
+    if q == 1 {
+        return true;
+    }
+    let base = &verts[idx[0]];
+    let diffs: Vec<Vec<f64>> = idx[1..]
+        .iter()
+        .filter_map(|&i| {
+            let d = &verts[i] - base;
+            let nr = d.norm();
+            (nr > VERTEX_MERGE_TOL).then(|| (d / nr).iter().copied().collect())
+        })
+        .collect();
+    full_rank(diffs.iter().map(|v| v.as_slice()), q - 1)
+}
 
 /// Canonical form of an H-set, or `Err(Unbounded)`.
 pub fn canonical_from_h(h: &HRep) -> Result<Canonical> {
@@ -35,7 +89,9 @@ pub fn canonical_from_h(h: &HRep) -> Result<Canonical> {
             Step::MoveToEqualities(rows) => h = move_rows(&h, &rows),
         }
     }
-    Err(PolytopeError::Numerical("implicit-equality detection did not settle".into()))
+    Err(PolytopeError::Numerical(
+        "implicit-equality detection did not settle".into(),
+    ))
 }
 
 enum Step {
@@ -47,7 +103,10 @@ enum Step {
 /// Unit rows; zero rows are dropped when satisfied (and make the set empty otherwise).
 fn normalise(h: &HRep) -> Result<HRep> {
     let n = h.dim();
-    let scale = h.b.iter().fold(0.0_f64, |m, x| m.max(x.abs())).max(MIN_SCALE);
+    let scale =
+        h.b.iter()
+            .fold(0.0_f64, |m, x| m.max(x.abs()))
+            .max(MIN_SCALE);
     let mut rows = Vec::new();
     let mut rhs = Vec::new();
     let mut infeasible = false;
@@ -135,16 +194,22 @@ fn solve_equalities(ae: &DMatrix<f64>, be: &DVector<f64>, scale: f64) -> Option<
 
 fn step(h: &HRep) -> Result<Step> {
     let n = h.dim();
-    let scale0 = h.b.iter().chain(h.be.iter()).fold(0.0_f64, |m, x| m.max(x.abs())).max(MIN_SCALE);
+    let scale0 =
+        h.b.iter()
+            .chain(h.be.iter())
+            .fold(0.0_f64, |m, x| m.max(x.abs()))
+            .max(MIN_SCALE);
     let Some(frame) = solve_equalities(&h.ae, &h.be, scale0) else {
         return Ok(Step::Empty);
     };
     let q = frame.rank();
-    // reduced rows: (A N) y ≤ b − A x₀, renormalised
+    // reduced rows: (A N) y ≤ b − A x₀, renormalised, and rescaled so that max |bᵢ| = 1: the
+    // LP tolerances are then relative to the size of the set as seen from x₀
     let ar = &h.a * &frame.basis;
     let br = &h.b - &h.a * &frame.origin;
-    let scale = br.iter().fold(0.0_f64, |m, x| m.max(x.abs())).max(MIN_SCALE);
-    let mut rows: Vec<(usize, DVector<f64>, f64)> = Vec::new(); // (original index, unit row, rhs)
+    let raw_scale = br.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let scale = if raw_scale > 0.0 { raw_scale } else { 1.0 };
+    let mut rows: Vec<(usize, DVector<f64>, f64)> = Vec::new(); // (original index, unit row, rhs / scale)
     for i in 0..ar.nrows() {
         let r = ar.row(i).transpose();
         let nr = r.norm();
@@ -154,13 +219,21 @@ fn step(h: &HRep) -> Result<Step> {
             }
             continue;
         }
-        rows.push((i, r / nr, br[i] / nr));
+        rows.push((i, r / nr, br[i] / nr / scale));
     }
     if q == 0 {
         return Ok(Step::Done(point(n, frame)));
     }
     if rows.is_empty() {
         return Err(PolytopeError::Unbounded);
+    }
+    if raw_scale == 0.0 {
+        // the cone {A y ≤ 0}: the point x₀ if it is pointed and has no recession direction
+        return if cone_is_origin(&rows, q)? {
+            Ok(Step::MoveToEqualities(rows.iter().map(|r| r.0).collect()))
+        } else {
+            Err(PolytopeError::Unbounded)
+        };
     }
     let m = rows.len();
     // Chebyshev LP: max t s.t. aᵢ·y + t ≤ bᵢ (t free)
@@ -180,20 +253,20 @@ fn step(h: &HRep) -> Result<Step> {
         LpStatus::Unbounded => return Err(PolytopeError::Unbounded),
         LpStatus::Infeasible => return Ok(Step::Empty),
     };
-    if t < -LP_TOL * scale {
+    if t < -LP_TOL {
         return Ok(Step::Empty);
     }
-    if t <= FLAT_TOL * scale {
-        return implicit_equalities(&rows, q, scale).map(Step::MoveToEqualities);
+    if t <= FLAT_TOL {
+        return implicit_equalities(&rows, q).map(Step::MoveToEqualities);
     }
-    dual_hull(h, &frame, &rows, &y, q).map(Step::Done)
+    dual_hull(h, &frame, &rows, &y, q, scale).map(Step::Done)
 }
 
 /// Rows that hold with equality on the whole set: max Σ σᵢ s.t. aᵢ·y + σᵢ ≤ bᵢ + τ, 0 ≤ σ ≤ 1;
 /// the rows whose σᵢ stays below 2τ.
-fn implicit_equalities(rows: &[(usize, DVector<f64>, f64)], q: usize, scale: f64) -> Result<Vec<usize>> {
+fn implicit_equalities(rows: &[(usize, DVector<f64>, f64)], q: usize) -> Result<Vec<usize>> {
     let m = rows.len();
-    let tau = LP_TOL * scale;
+    let tau = LP_TOL;
     let nv = q + m;
     let mut a = DMatrix::zeros(3 * m, nv);
     let mut b = vec![0.0; 3 * m];
@@ -205,20 +278,54 @@ fn implicit_equalities(rows: &[(usize, DVector<f64>, f64)], q: usize, scale: f64
         b[k] = rhs + tau;
         a[(m + k, q + k)] = -1.0;
         a[(2 * m + k, q + k)] = 1.0;
-        b[2 * m + k] = scale;
+        b[2 * m + k] = 1.0;
     }
     let mut c = vec![0.0; nv];
     c[q..].iter_mut().for_each(|x| *x = -1.0);
     match solve(None, &c, &a, &b, &DMatrix::zeros(0, nv), &[])? {
         LpStatus::Optimal { x, .. } => {
-            let rows_eq: Vec<usize> = (0..m).filter(|&k| x[q + k] < 2.0 * tau).map(|k| rows[k].0).collect();
+            let rows_eq: Vec<usize> = (0..m)
+                .filter(|&k| x[q + k] < 2.0 * tau)
+                .map(|k| rows[k].0)
+                .collect();
             if rows_eq.is_empty() {
-                Err(PolytopeError::Numerical("thin set without implicit equalities".into()))
+                Err(PolytopeError::Numerical(
+                    "thin set without implicit equalities".into(),
+                ))
             } else {
                 Ok(rows_eq)
             }
         }
-        other => Err(PolytopeError::Solver(format!("implicit-equality LP: {other:?}"))),
+        other => Err(PolytopeError::Solver(format!(
+            "implicit-equality LP: {other:?}"
+        ))),
+    }
+}
+
+/// Is {y : A y ≤ 0} = {0}? Yes iff A has full column rank and no direction d with A d ≤ 0,
+/// |d| ≤ 1 makes any row strictly negative (max Σ −aᵢ·d is then 0).
+fn cone_is_origin(rows: &[(usize, DVector<f64>, f64)], q: usize) -> Result<bool> {
+    let a = DMatrix::from_fn(rows.len(), q, |i, j| rows[i].1[j]);
+    let sv = a.clone().svd(false, false).singular_values;
+    if sv.len() < q || sv.min() <= 1e-12 {
+        return Ok(false);
+    }
+    let m = rows.len();
+    let mut ab = DMatrix::zeros(m + 2 * q, q);
+    let mut bb = vec![0.0; m + 2 * q];
+    ab.view_mut((0, 0), (m, q)).copy_from(&a);
+    for j in 0..q {
+        ab[(m + j, j)] = 1.0;
+        ab[(m + q + j, j)] = -1.0;
+        bb[m + j] = 1.0;
+        bb[m + q + j] = 1.0;
+    }
+    let c: Vec<f64> = (0..q).map(|j| (0..m).map(|i| a[(i, j)]).sum()).collect();
+    match solve(None, &c, &ab, &bb, &DMatrix::zeros(0, q), &[])? {
+        LpStatus::Optimal { value, .. } => Ok(-value <= LP_TOL),
+        other => Err(PolytopeError::Solver(format!(
+            "recession-cone LP: {other:?}"
+        ))),
     }
 }
 
@@ -232,7 +339,12 @@ fn point(n: usize, frame: AffineFrame) -> Canonical {
     };
     let (ae, be) = Canonical::equalities_of(&pframe);
     Canonical {
-        h: HRep { a: DMatrix::zeros(0, n), b: DVector::zeros(0), ae, be },
+        h: HRep {
+            a: DMatrix::zeros(0, n),
+            b: DVector::zeros(0),
+            ae,
+            be,
+        },
         vertices: DMatrix::from_column_slice(n, 1, x0.as_slice()),
         frame: Some(pframe),
     }
@@ -244,8 +356,8 @@ fn dual_hull(
     rows: &[(usize, DVector<f64>, f64)],
     c: &DVector<f64>,
     q: usize,
+    scale: f64,
 ) -> Result<Canonical> {
-    let n = h.dim();
     // dual points, with duplicate rows removed (keep the first of each)
     let mut order: Vec<usize> = (0..rows.len()).collect();
     let key = |k: usize| {
@@ -264,11 +376,15 @@ fn dual_hull(
             .unwrap_or(std::cmp::Ordering::Equal)
             .then(i.cmp(&j))
     });
-    let scale_b = rows.iter().fold(0.0_f64, |m, r| m.max(r.2.abs())).max(MIN_SCALE);
+    let scale_b = 1.0; // rhs are rescaled to max |bᵢ| = 1
     let mut uniq: Vec<usize> = Vec::new();
     for &k in &order {
         if let Some(&last) = uniq.last() {
-            if keys[k].iter().zip(&keys[last]).all(|(a, b)| (a - b).abs() <= DUP_TOL * scale_b.max(1.0)) {
+            if keys[k]
+                .iter()
+                .zip(&keys[last])
+                .all(|(a, b)| (a - b).abs() <= DUP_TOL * scale_b)
+            {
                 continue;
             }
         }
@@ -289,60 +405,140 @@ fn dual_hull(
         return Err(PolytopeError::Unbounded);
     }
     let wflat: Vec<f64> = w.as_slice().to_vec(); // columns are points: row-major k × q
-    // first pass: tolerance relative to the dual scale; second pass if the primal radius
-    // shows that it was too loose (primal error ≈ 2R² · dual tolerance)
-    let mut dtol = DIST_TOL * wscale;
-    let mut result = None;
-    for pass in 0..2 {
-        let (_, merged) = if q == 1 {
-            one_d_dual(&wflat)
-        } else {
-            let simplex = simplex_in(&dframe);
-            full_hull(&wflat, q, &simplex, dtol)?
-        };
-        if merged.offsets.iter().any(|&beta| beta <= dtol) {
-            return Err(PolytopeError::Unbounded);
-        }
-        let rmax = merged
-            .offsets
-            .iter()
-            .fold(0.0_f64, |m, &beta| m.max(1.0 / beta));
-        let needed = (DIST_TOL * rmax.max(MIN_SCALE) / (2.0 * rmax * rmax)).max(64.0 * f64::EPSILON * wscale);
-        result = Some(merged);
-        if pass == 0 && dtol > 4.0 * needed {
-            dtol = needed;
-        } else {
-            break;
-        }
-    }
-    let merged = result.expect("one pass ran");
-    // vertices: c + ν/β refined on the active rows
-    let mut verts_red: Vec<DVector<f64>> = Vec::with_capacity(merged.offsets.len());
-    for (nu, (&beta, members)) in merged.normals.iter().zip(merged.offsets.iter().zip(&merged.members)) {
-        let mut y = c + DVector::from_column_slice(nu) / beta;
-        if members.len() >= q {
-            let a_act = DMatrix::from_fn(members.len(), q, |i, j| rows[uniq[members[i] as usize]].1[j]);
-            let b_act = DVector::from_fn(members.len(), |i, _| rows[uniq[members[i] as usize]].2);
-            if let Ok(sol) = a_act.clone().svd(true, true).solve(&b_act, 1e-14) {
-                if (&sol - &y).amax() <= 1e-6 * (1.0 + y.amax()) {
-                    y = sol;
-                }
+                                                 // Tolerance relative to the dual scale. (A tighter one, matched to the primal scale, was
+                                                 // tried and breaks on the heavily coplanar facets of duals of simplicial polytopes.)
+                                                 //
+                                                 // Rounding in sliver simplices of heavily coplanar duals (the dual of a simplicial polytope
+                                                 // in 7-D has facets with hundreds of coplanar points) can still corrupt the dual hull; the
+                                                 // checks below detect it, and the hull is rebuilt with a larger tolerance, which treats the
+                                                 // near-coplanar points as coplanar before slivers form. The refinement on the true rows
+                                                 // restores full accuracy of the vertices.
+    let mut last = None;
+    for boost in DUAL_TOL_BOOSTS {
+        match dual_vertices(
+            rows,
+            &uniq,
+            &wflat,
+            &dframe,
+            c,
+            q,
+            DIST_TOL * wscale * boost,
+        ) {
+            Err(e @ PolytopeError::Numerical(_)) => last = Some(e),
+            other => {
+                return other
+                    .map(|(h_rows, vertices)| finish(h, frame, rows, h_rows, vertices, scale))
             }
         }
-        verts_red.push(y);
     }
-    let irredundant: Vec<usize> = merged.vertices.iter().map(|&i| uniq[i as usize]).collect();
-    let normals: Vec<Vec<f64>> = irredundant.iter().map(|&k| rows[k].1.iter().copied().collect()).collect();
-    let offsets: Vec<f64> = irredundant.iter().map(|&k| rows[k].2).collect();
+    Err(last.expect("at least one attempt"))
+}
+
+/// Tolerance multipliers of the successive dual-hull attempts.
+const DUAL_TOL_BOOSTS: [f64; 3] = [1.0, 1e2, 1e4];
+
+/// Vertices (reduced, rescaled coordinates) and irredundant row indices from one dual hull.
+#[allow(clippy::too_many_arguments)]
+fn dual_vertices(
+    rows: &[(usize, DVector<f64>, f64)],
+    uniq: &[usize],
+    wflat: &[f64],
+    dframe: &AffineFrame,
+    c: &DVector<f64>,
+    q: usize,
+    dtol: f64,
+) -> Result<(Vec<usize>, Vec<DVector<f64>>)> {
+    let (_, merged) = if q == 1 {
+        one_d_dual(wflat)
+    } else {
+        full_hull(wflat, q, &dframe.simplex, dtol)?
+    };
+    if merged.offsets.iter().any(|&beta| beta <= dtol) {
+        return Err(PolytopeError::Unbounded);
+    }
+    // Candidates c + ν/β from the dual facets, then checked against the definitions, which
+    // rounding in the dual cannot fool: a vertex is a feasible point whose active rows have rank
+    // q (this drops points inside an edge that a sliver dual facet can produce), and a row is a
+    // facet iff the vertices on it span a (q − 1)-flat (this drops duplicate and weakly
+    // redundant rows). Each vertex is refined by least squares on all its active rows.
+    let urows: Vec<(&DVector<f64>, f64)> = uniq.iter().map(|&k| (&rows[k].1, rows[k].2)).collect();
+    let mut verts_red: Vec<DVector<f64>> = Vec::with_capacity(merged.offsets.len());
+    let mut active_of: Vec<Vec<usize>> = Vec::with_capacity(merged.offsets.len());
+    for (nu, (&beta, members)) in merged
+        .normals
+        .iter()
+        .zip(merged.offsets.iter().zip(&merged.members))
+    {
+        let mut y = c + DVector::from_column_slice(nu) / beta;
+        // refine on the rows the dual hull puts through this vertex, then on the rows that are
+        // active at the refined point (if that system is consistent)
+        let members: Vec<usize> = members.iter().map(|&m| m as usize).collect();
+        refine(&urows, &members, q, &mut y);
+        let mut active = active_rows(&urows, &y);
+        if active != members && refine(&urows, &active, q, &mut y) {
+            active = active_rows(&urows, &y);
+        }
+        let worst = urows
+            .iter()
+            .map(|(r, rhs)| r.dot(&y) - rhs)
+            .fold(f64::NEG_INFINITY, f64::max);
+        if worst > ACTIVE_TOL {
+            return Err(PolytopeError::Numerical(format!(
+                "vertex enumeration produced a point violating a row by {worst:.1e} (relative)"
+            )));
+        }
+        if !full_rank(active.iter().map(|&i| urows[i].0.as_slice()), q) {
+            continue; // not a vertex: a point inside a face
+        }
+        // a dual facet split in two by rounding yields two copies of one vertex
+        if verts_red.iter().all(|v| (v - &y).amax() > VERTEX_MERGE_TOL) {
+            verts_red.push(y);
+            active_of.push(active);
+        }
+    }
+    let mut on_row: Vec<Vec<usize>> = vec![Vec::new(); urows.len()];
+    for (vi, act) in active_of.iter().enumerate() {
+        for &r in act {
+            on_row[r].push(vi);
+        }
+    }
+    let irredundant: Vec<usize> = (0..urows.len())
+        .filter(|&r| spans_flat(&on_row[r], &verts_red, q))
+        .map(|r| uniq[r])
+        .collect();
+    if irredundant.len() < q + 1 || verts_red.len() < q + 1 {
+        return Err(PolytopeError::Numerical(format!(
+            "vertex enumeration found {} facets and {} vertices of a {q}-D polytope",
+            irredundant.len(),
+            verts_red.len()
+        )));
+    }
+    Ok((irredundant, verts_red))
+}
+
+fn finish(
+    h: &HRep,
+    frame: &AffineFrame,
+    rows: &[(usize, DVector<f64>, f64)],
+    irredundant: Vec<usize>,
+    verts_red: Vec<DVector<f64>>,
+    scale: f64,
+) -> Canonical {
+    let n = h.dim();
+    let normals: Vec<Vec<f64>> = irredundant
+        .iter()
+        .map(|&k| rows[k].1.iter().copied().collect())
+        .collect();
+    let offsets: Vec<f64> = irredundant.iter().map(|&k| rows[k].2 * scale).collect();
     let (a, b) = lift_rows(frame, &normals, &offsets);
     let (ae, be) = Canonical::equalities_of(frame);
     let mut vertices = DMatrix::zeros(n, verts_red.len());
     for (j, y) in verts_red.iter().enumerate() {
-        vertices.set_column(j, &(&frame.origin + &frame.basis * y));
+        vertices.set_column(j, &(&frame.origin + &frame.basis * (y * scale)));
     }
     let origin = vertices.column(0).into_owned();
-    Ok(Canonical {
-        h: HRep::with_equalities(a, b, ae, be)?,
+    Canonical {
+        h: HRep { a, b, ae, be },
         vertices,
         frame: Some(AffineFrame {
             origin,
@@ -350,16 +546,16 @@ fn dual_hull(
             complement: frame.complement.clone(),
             simplex: vec![],
         }),
-    })
-}
-
-/// Simplex indices of the dual frame (all q + 1 of them exist when rank = q).
-fn simplex_in(f: &AffineFrame) -> Vec<usize> {
-    f.simplex.clone()
+    }
 }
 
 /// The 1-D dual: the extreme points are the smallest and largest wᵢ.
-fn one_d_dual(w: &[f64]) -> (super::quickhull::SimplicialHull, super::facets::MergedFacets) {
+fn one_d_dual(
+    w: &[f64],
+) -> (
+    super::quickhull::SimplicialHull,
+    super::facets::MergedFacets,
+) {
     let (mut lo, mut hi) = (0usize, 0usize);
     for (i, &x) in w.iter().enumerate() {
         if x < w[lo] {

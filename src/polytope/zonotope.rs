@@ -26,7 +26,11 @@ impl Zonotope {
                 got: generators.nrows(),
             });
         }
-        if center.iter().chain(generators.iter()).any(|x| !x.is_finite()) {
+        if center
+            .iter()
+            .chain(generators.iter())
+            .any(|x| !x.is_finite())
+        {
             return Err(PolytopeError::NonFinite("zonotope".into()));
         }
         Ok(Self { center, generators })
@@ -53,7 +57,10 @@ impl Zonotope {
     /// The single point c.
     pub fn point(c: DVector<f64>) -> Self {
         let n = c.len();
-        Self { center: c, generators: DMatrix::zeros(n, 0) }
+        Self {
+            center: c,
+            generators: DMatrix::zeros(n, 0),
+        }
     }
 
     /// Dimension n.
@@ -81,7 +88,11 @@ impl Zonotope {
         if other == self.dim() {
             Ok(())
         } else {
-            Err(PolytopeError::DimensionMismatch { what: what.into(), expected: self.dim(), got: other })
+            Err(PolytopeError::DimensionMismatch {
+                what: what.into(),
+                expected: self.dim(),
+                got: other,
+            })
         }
     }
 
@@ -93,7 +104,10 @@ impl Zonotope {
         let mut g = DMatrix::zeros(n, m1 + m2);
         g.columns_mut(0, m1).copy_from(&self.generators);
         g.columns_mut(m1, m2).copy_from(&other.generators);
-        Ok(Zonotope { center: &self.center + &other.center, generators: g })
+        Ok(Zonotope {
+            center: &self.center + &other.center,
+            generators: g,
+        })
     }
 
     /// M Z (exact) for any M with n columns.
@@ -118,7 +132,10 @@ impl Zonotope {
                 x.axpy(p.signum(), &self.generators.column(j), 1.0);
             }
         }
-        Ok((d.dot(&self.center) + proj.iter().map(|p| p.abs()).sum::<f64>(), x))
+        Ok((
+            d.dot(&self.center) + proj.iter().map(|p| p.abs()).sum::<f64>(),
+            x,
+        ))
     }
 
     /// Support values in each row of `dirs` (k × n).
@@ -126,14 +143,18 @@ impl Zonotope {
         self.check(dirs.ncols(), "directions")?;
         let proj = dirs * &self.generators;
         let c = dirs * &self.center;
-        Ok(DVector::from_fn(dirs.nrows(), |i, _| c[i] + proj.row(i).iter().map(|p| p.abs()).sum::<f64>()))
+        Ok(DVector::from_fn(dirs.nrows(), |i, _| {
+            c[i] + proj.row(i).iter().map(|p| p.abs()).sum::<f64>()
+        }))
     }
 
     /// Half-widths of the box hull: Σⱼ |gⱼ| row-wise.
     pub fn interval_radius(&self) -> DVector<f64> {
         DVector::from_iterator(
             self.dim(),
-            self.generators.row_iter().map(|r| r.iter().map(|x| x.abs()).sum::<f64>()),
+            self.generators
+                .row_iter()
+                .map(|r| r.iter().map(|x| x.abs()).sum::<f64>()),
         )
     }
 
@@ -167,7 +188,10 @@ impl Zonotope {
         for (j, k) in kept.iter().enumerate() {
             m.set_column(j, k);
         }
-        Zonotope { center: self.center.clone(), generators: m }
+        Zonotope {
+            center: self.center.clone(),
+            generators: m,
+        }
     }
 
     /// Membership margin: min ‖λ‖∞ s.t. c + G λ = x (an LP); x ∈ Z iff the margin ≤ 1.

@@ -28,7 +28,9 @@ pub struct ZonotopeLimits {
 
 impl Default for ZonotopeLimits {
     fn default() -> Self {
-        Self { max_facets: 200_000 }
+        Self {
+            max_facets: 200_000,
+        }
     }
 }
 
@@ -40,7 +42,11 @@ fn binomial(m: usize, k: usize) -> usize {
             return usize::MAX;
         }
     }
-    if k > m { 0 } else { r as usize }
+    if k > m {
+        0
+    } else {
+        r as usize
+    }
 }
 
 impl Zonotope {
@@ -69,7 +75,9 @@ impl Zonotope {
         let mut rows: Vec<Vec<f64>> = Vec::with_capacity(2 * normals.len());
         let mut offs = Vec::with_capacity(2 * normals.len());
         for nu in &normals {
-            let half: f64 = (0..m).map(|j| (0..r).map(|i| nu[i] * gr[(i, j)]).sum::<f64>().abs()).sum();
+            let half: f64 = (0..m)
+                .map(|j| (0..r).map(|i| nu[i] * gr[(i, j)]).sum::<f64>().abs())
+                .sum();
             rows.push(nu.clone());
             offs.push(half);
             rows.push(nu.iter().map(|x| -x).collect());
@@ -103,7 +111,11 @@ impl Zonotope {
             .column_iter()
             .map(|v| {
                 let (x, y) = (v[0], v[1]);
-                if y < 0.0 || (y == 0.0 && x < 0.0) { [-x, -y] } else { [x, y] }
+                if y < 0.0 || (y == 0.0 && x < 0.0) {
+                    [-x, -y]
+                } else {
+                    [x, y]
+                }
             })
             .collect();
         edges.sort_by(|a, b| a[1].atan2(a[0]).total_cmp(&b[1].atan2(b[0])));
@@ -204,7 +216,11 @@ fn null_vector(vt: &DMatrix<f64>, r: usize) -> DVector<f64> {
 
 fn dedupe(mut v: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
     v.sort_by(|a, b| {
-        a.iter().zip(b).map(|(x, y)| x.total_cmp(y)).find(|o| o.is_ne()).unwrap_or(std::cmp::Ordering::Equal)
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| x.total_cmp(y))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
     });
     let mut out: Vec<Vec<f64>> = Vec::new();
     for x in v {

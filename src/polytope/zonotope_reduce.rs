@@ -22,13 +22,18 @@ impl Zonotope {
     /// Girard's box reduction to at most `order · n` generators (`order ≥ 1`).
     pub fn reduce_girard(&self, order: usize) -> Result<Reduced> {
         if order == 0 {
-            return Err(PolytopeError::InvalidArgument("reduction order must be ≥ 1".into()));
+            return Err(PolytopeError::InvalidArgument(
+                "reduction order must be ≥ 1".into(),
+            ));
         }
         let n = self.dim();
         let z = self.compact();
         let m = z.n_generators();
         if m <= order * n {
-            return Ok(Reduced { zonotope: z, hausdorff_bound: 0.0 });
+            return Ok(Reduced {
+                zonotope: z,
+                hausdorff_bound: 0.0,
+            });
         }
         let g = z.generators();
         let mut idx: Vec<usize> = (0..m).collect();
@@ -55,7 +60,10 @@ impl Zonotope {
             out[(i, keep.len() + i)] = boxed[i];
         }
         let zr = Zonotope::new(z.center().clone(), out)?.compact();
-        Ok(Reduced { zonotope: zr, hausdorff_bound: boxed.norm() })
+        Ok(Reduced {
+            zonotope: zr,
+            hausdorff_bound: boxed.norm(),
+        })
     }
 
     /// A sound upper bound on the Euclidean Hausdorff distance to `other`:
@@ -74,8 +82,16 @@ impl Zonotope {
         let zero = DVector::zeros(n);
         let mut total = (self.center() - other.center()).norm();
         for j in 0..g1.ncols().max(g2.ncols()) {
-            let a = if j < g1.ncols() { g1.column(j).into_owned() } else { zero.clone() };
-            let b = if j < g2.ncols() { g2.column(j).into_owned() } else { zero.clone() };
+            let a = if j < g1.ncols() {
+                g1.column(j).into_owned()
+            } else {
+                zero.clone()
+            };
+            let b = if j < g2.ncols() {
+                g2.column(j).into_owned()
+            } else {
+                zero.clone()
+            };
             total += (&a - &b).norm().min((&a + &b).norm());
         }
         Ok(total)

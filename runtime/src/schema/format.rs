@@ -13,7 +13,11 @@ pub enum FileFormat {
 impl FileFormat {
     /// The format of a path by its extension (case-insensitive).
     pub fn from_path(path: &Path) -> Result<Self, SchemaError> {
-        match path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()) {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(|e| e.to_ascii_lowercase())
+        {
             Some(e) if e == "json" => Ok(Self::Json),
             Some(e) if e == "ron" => Ok(Self::Ron),
             _ => Err(SchemaError::UnknownExtension),

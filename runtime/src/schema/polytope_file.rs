@@ -80,7 +80,10 @@ fn check_rows(field: &str, rows: &[Vec<f64>], len: usize) -> Result<(), SchemaEr
 
 fn check_finite(field: &str, xs: &[f64]) -> Result<(), SchemaError> {
     match xs.iter().position(|x| !x.is_finite()) {
-        Some(j) => Err(SchemaError::invalid(format!("{field}[{j}]"), format!("is {}, not a finite number", xs[j]))),
+        Some(j) => Err(SchemaError::invalid(
+            format!("{field}[{j}]"),
+            format!("is {}, not a finite number", xs[j]),
+        )),
         None => Ok(()),
     }
 }
@@ -103,27 +106,45 @@ impl PolytopeFile {
     /// Check header, shapes and finiteness.
     pub fn validate(&self) -> Result<(), SchemaError> {
         if self.format != POLYTOPE_FORMAT {
-            return Err(SchemaError::invalid("format", format!("is {:?}, expected {POLYTOPE_FORMAT:?}", self.format)));
+            return Err(SchemaError::invalid(
+                "format",
+                format!("is {:?}, expected {POLYTOPE_FORMAT:?}", self.format),
+            ));
         }
         if self.version != POLYTOPE_VERSION {
-            return Err(SchemaError::invalid("version", format!("is {}, this build reads version {POLYTOPE_VERSION}", self.version)));
+            return Err(SchemaError::invalid(
+                "version",
+                format!(
+                    "is {}, this build reads version {POLYTOPE_VERSION}",
+                    self.version
+                ),
+            ));
         }
         let n = self.dim;
         if n == 0 {
             return Err(SchemaError::invalid("dim", "must be at least 1"));
         }
         if self.h.is_none() && self.v.is_none() && self.z.is_none() {
-            return Err(SchemaError::invalid("h/v/z", "none of the representations is present"));
+            return Err(SchemaError::invalid(
+                "h/v/z",
+                "none of the representations is present",
+            ));
         }
         if let Some(h) = &self.h {
             check_rows("h.a", &h.a, n)?;
             if h.b.len() != h.a.len() {
-                return Err(SchemaError::invalid("h.b", format!("has {} entries for {} rows of h.a", h.b.len(), h.a.len())));
+                return Err(SchemaError::invalid(
+                    "h.b",
+                    format!("has {} entries for {} rows of h.a", h.b.len(), h.a.len()),
+                ));
             }
             check_finite("h.b", &h.b)?;
             check_rows("h.ae", &h.ae, n)?;
             if h.be.len() != h.ae.len() {
-                return Err(SchemaError::invalid("h.be", format!("has {} entries for {} rows of h.ae", h.be.len(), h.ae.len())));
+                return Err(SchemaError::invalid(
+                    "h.be",
+                    format!("has {} entries for {} rows of h.ae", h.be.len(), h.ae.len()),
+                ));
             }
             check_finite("h.be", &h.be)?;
         }
@@ -132,11 +153,17 @@ impl PolytopeFile {
         }
         if let Some(z) = &self.z {
             if z.center.len() != n {
-                return Err(SchemaError::invalid("z.center", format!("has {} entries, expected {n}", z.center.len())));
+                return Err(SchemaError::invalid(
+                    "z.center",
+                    format!("has {} entries, expected {n}", z.center.len()),
+                ));
             }
             check_finite("z.center", &z.center)?;
             if z.generators.len() != n {
-                return Err(SchemaError::invalid("z.generators", format!("has {} rows, expected dim = {n}", z.generators.len())));
+                return Err(SchemaError::invalid(
+                    "z.generators",
+                    format!("has {} rows, expected dim = {n}", z.generators.len()),
+                ));
             }
             let m = z.generators[0].len();
             check_rows("z.generators", &z.generators, m)?;
@@ -163,6 +190,9 @@ mod tests {
         let e = PolytopeFile::parse(ron_nan, FileFormat::Ron).unwrap_err();
         assert!(e.to_string().contains("v[0][0]"), "{e}");
         let unknown = ok.replace("\"h\":null", "\"hh\":null");
-        assert!(matches!(PolytopeFile::parse(&unknown, FileFormat::Json), Err(SchemaError::Json(_))));
+        assert!(matches!(
+            PolytopeFile::parse(&unknown, FileFormat::Json),
+            Err(SchemaError::Json(_))
+        ));
     }
 }

@@ -1,0 +1,90 @@
+//! Shared helpers of the integration tests.
+#![allow(dead_code)]
+
+use nalgebra::{DMatrix, DVector};
+use tubesynth::polytope::Polytope;
+
+/// Deterministic xorshift generator (the tests must not depend on an unseeded RNG).
+pub struct Rng(u64);
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Self(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
+    }
+    pub fn next_u64(&mut self) -> u64 {
+        let mut x = self.0;
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        self.0 = x;
+        x
+    }
+    /// Uniform in [0, 1).
+    pub fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Standard normal (Box–Muller).
+    pub fn normal(&mut self) -> f64 {
+        let u = self.uniform().max(1e-300);
+        let v = self.uniform();
+        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+    }
+    pub fn unit_vector(&mut self, n: usize) -> DVector<f64> {
+        let v = DVector::from_fn(n, |_, _| self.normal());
+        let nr = v.norm();
+        v / nr
+    }
+    /// k points uniform in the unit ball of R^n, as columns.
+    pub fn ball(&mut self, n: usize, k: usize) -> DMatrix<f64> {
+        let mut m = DMatrix::zeros(n, k);
+        for j in 0..k {
+            let r = self.uniform().powf(1.0 / n as f64);
+            m.set_column(j, &(self.unit_vector(n) * r));
+        }
+        m
+    }
+    /// k points on the unit sphere of R^n, as columns.
+    pub fn sphere(&mut self, n: usize, k: usize) -> DMatrix<f64> {
+        let mut m = DMatrix::zeros(n, k);
+        for j in 0..k {
+            m.set_column(j, &self.unit_vector(n));
+        }
+        m
+    }
+}
+
+/// Every column of `a` is within `tol` (∞-norm) of some column of `b`, and vice versa.
+pub fn same_point_sets(a: &DMatrix<f64>, b: &DMatrix<f64>, tol: f64) -> bool {
+    let within = |x: &DMatrix<f64>, y: &DMatrix<f64>| {
+        x.column_iter()
+            .all(|p| y.column_iter().any(|q| (p - q).amax() <= tol))
+    };
+    a.ncols() == b.ncols() && within(a, b) && within(b, a)
+}
+
+/// Rows [a | b] of an H-form as points, for comparing facet sets.
+pub fn rows_as_points(a: &DMatrix<f64>, b: &DVector<f64>) -> DMatrix<f64> {
+    let (m, n) = a.shape();
+    DMatrix::from_fn(n + 1, m, |i, j| if i < n { a[(j, i)] } else { b[j] })
+}
+
+pub fn boxed(lo: &[f64], hi: &[f64]) -> Polytope {
+    Polytope::boxed(lo, hi).unwrap()
+}
+
+pub fn cube(n: usize) -> Polytope {
+    boxed(&vec![-1.0; n], &vec![1.0; n])
+}
+
+/// The cross-polytope conv{±eᵢ}.
+pub fn cross_polytope(n: usize) -> Polytope {
+    let mut m = DMatrix::zeros(n, 2 * n);
+    for i in 0..n {
+        m[(i, 2 * i)] = 1.0;
+        m[(i, 2 * i + 1)] = -1.0;
+    }
+    Polytope::from_points(m).unwrap()
+}
+
+pub fn factorial(n: usize) -> f64 {
+    (1..=n).map(|k| k as f64).product()
+}
