@@ -7,6 +7,11 @@
 //! satisfies every facet to within `tol`. A hull point is a **vertex** iff the normals of the
 //! facets through it span R^d (test with [`RANK_TOL`]): a face centre lies on one facet, an
 //! edge midpoint of a cube on two, and neither is returned.
+//!
+//! The merge rule is strict (both opposite vertices on the other plane), so a sliver simplex's
+//! inaccurate normal cannot merge different facets; looser rules were tried and lose vertices
+//! in the degenerate duals of vertex enumeration. A facet that a sliver splits in two is
+//! repaired where the H-form of a point set is built ([`super::hull`]).
 
 use super::quickhull::SimplicialHull;
 use super::tolerance::RANK_TOL;
@@ -87,6 +92,14 @@ pub fn merge(hull: &SimplicialHull, pts: &[f64], tol: f64) -> MergedFacets {
         n.iter_mut().for_each(|x| *x /= nr);
         m.sort_unstable();
         m.dedup();
+        if m.len() > d {
+            // a merged facet: fit its plane to all its points (smallest singular direction of
+            // the centred points), as accurate as the facet is wide, not as its thinnest simplex
+            if let Some(fit) = fit_normal(pts, d, m) {
+                let s: f64 = fit.iter().zip(n.iter()).map(|(a, b)| a * b).sum();
+                n.iter_mut().zip(fit).for_each(|(x, y)| *x = y * s.signum());
+            }
+        }
         let off = m
             .iter()
             .map(|&p| dist(pts, d, n, 0.0, p))
@@ -113,6 +126,26 @@ pub fn merge(hull: &SimplicialHull, pts: &[f64], tol: f64) -> MergedFacets {
         members,
         vertices,
     }
+}
+
+/// Unit normal of the hyperplane best fitting the points `idx` (None if the SVD fails).
+fn fit_normal(pts: &[f64], d: usize, idx: &[u32]) -> Option<Vec<f64>> {
+    let k = idx.len();
+    let mut mean = vec![0.0; d];
+    for &p in idx {
+        for j in 0..d {
+            mean[j] += pts[p as usize * d + j] / k as f64;
+        }
+    }
+    let m = nalgebra::DMatrix::from_fn(k, d, |i, j| pts[idx[i] as usize * d + j] - mean[j]);
+    let svd = m.svd(false, true);
+    let vt = svd.v_t?;
+    let (jmin, _) = svd
+        .singular_values
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(b.1))?;
+    Some(vt.row(jmin).iter().copied().collect())
 }
 
 /// Do the unit vectors span R^d? Modified Gram–Schmidt, stopping as soon as rank d is reached.

@@ -9,11 +9,15 @@
 use super::affine::{affine_frame, AffineFrame};
 use super::canonical::Canonical;
 use super::error::{PolytopeError, Result};
-use super::facets::{merge, MergedFacets};
+use super::facets::{full_rank, merge, MergedFacets};
 use super::hrep::HRep;
 use super::quickhull::{quickhull, SimplicialHull};
 use super::tolerance::{point_scale, DIST_TOL};
 use nalgebra::{DMatrix, DVector};
+
+/// Two facet normals closer than this (componentwise) with offsets within the distance
+/// tolerance are one facet split by a sliver simplex (facets 1e-9 rad apart stay distinct).
+const SAME_NORMAL: f64 = 1e-10;
 
 /// How many times quickhull is retried with a 10× larger tolerance after a numerical failure.
 const RETRIES: usize = 3;
@@ -79,8 +83,38 @@ pub fn hull_of_points(points: &DMatrix<f64>) -> Result<Canonical> {
         }
         _ => {
             let (_, m) = full_hull(&reduced, r, &frame.simplex, tol)?;
-            let v = m.vertices.iter().map(|&i| i as usize).collect();
-            (m.normals, m.offsets, v)
+            let rows = facet_rows(&m, &reduced, r, tol);
+            // vertices from the kept facets: a point is one iff their normals through it span R^r
+            let mut incident: Vec<Vec<usize>> = vec![Vec::new(); k];
+            for (i, (_, mem)) in rows.iter().enumerate() {
+                for &p in mem {
+                    incident[p as usize].push(i);
+                }
+            }
+            let v: Vec<usize> = m
+                .vertices
+                .iter()
+                .map(|&p| p as usize)
+                .filter(|&p| {
+                    let normals_at = incident[p].iter().map(|&i| m.normals[rows[i].0].as_slice());
+                    full_rank(normals_at, r)
+                })
+                .collect();
+            let normals: Vec<Vec<f64>> = rows.iter().map(|(g, _)| m.normals[*g].clone()).collect();
+            // offsets over all points of the facet, absorbed ones included (all inside)
+            let offsets: Vec<f64> = rows
+                .iter()
+                .zip(&normals)
+                .map(|((_, mem), nr)| {
+                    mem.iter()
+                        .map(|&p| {
+                            let x = &reduced[p as usize * r..(p as usize + 1) * r];
+                            nr.iter().zip(x).map(|(a, b)| a * b).sum::<f64>()
+                        })
+                        .fold(f64::NEG_INFINITY, f64::max)
+                })
+                .collect();
+            (normals, offsets, v)
         }
     };
     let (a, b) = lift_rows(&frame, &normals, &offsets);
@@ -93,6 +127,98 @@ pub fn hull_of_points(points: &DMatrix<f64>) -> Result<Canonical> {
         vertices,
         frame: Some(frame),
     })
+}
+
+/// The merged facets that are facets of the polytope: a group that is a degenerate simplex
+/// (points in a ridge) is dropped, and so is a lone sliver simplex lying in the plane of a
+/// larger facet it shares points with (that facet, split by the sliver's inaccurate normal),
+/// as well as a second group with the same fitted plane.
+/// Returns each kept group with its points, including those of the groups it absorbed.
+fn facet_rows(m: &MergedFacets, pts: &[f64], r: usize, tol: f64) -> Vec<(usize, Vec<u32>)> {
+    let k = pts.len() / r;
+    let mut groups_of: Vec<Vec<usize>> = vec![Vec::new(); k];
+    for (g, mem) in m.members.iter().enumerate() {
+        for &p in mem {
+            groups_of[p as usize].push(g);
+        }
+    }
+    let on_plane = |big: usize, small: usize| {
+        m.members[small].iter().all(|&p| {
+            let x = &pts[p as usize * r..(p as usize + 1) * r];
+            let d: f64 = m.normals[big]
+                .iter()
+                .zip(x)
+                .map(|(a, b)| a * b)
+                .sum::<f64>()
+                - m.offsets[big];
+            d.abs() <= tol
+        })
+    };
+    // into[g]: the group that takes g's points (g itself when kept, None when dropped)
+    let ng = m.normals.len();
+    let mut into: Vec<Option<usize>> = vec![None; ng];
+    for g in 0..ng {
+        if m.members[g].len() <= r {
+            let host = m.members[g]
+                .iter()
+                .flat_map(|&p| groups_of[p as usize].iter())
+                .copied()
+                .find(|&big| big != g && m.members[big].len() > r && on_plane(big, g));
+            if let Some(big) = host {
+                into[g] = Some(big);
+                continue;
+            }
+            if !spans_hyperplane(pts, r, &m.members[g]) {
+                continue; // a degenerate simplex in a ridge: its points are on other facets
+            }
+        }
+        let twin = (0..g).find(|&o| {
+            into[o] == Some(o)
+                && (m.offsets[o] - m.offsets[g]).abs() <= tol
+                && m.normals[o]
+                    .iter()
+                    .zip(&m.normals[g])
+                    .all(|(a, b)| (a - b).abs() <= SAME_NORMAL)
+        });
+        into[g] = Some(twin.unwrap_or(g));
+    }
+    let mut points: Vec<Vec<u32>> = vec![Vec::new(); ng];
+    for g in 0..ng {
+        if let Some(h) = into[g] {
+            // a host is a big group, which is always kept as itself or merged into a twin
+            let h = into[h].unwrap_or(h);
+            points[h].extend_from_slice(&m.members[g]);
+        }
+    }
+    (0..ng)
+        .filter(|&g| into[g] == Some(g))
+        .map(|g| {
+            let mut p = std::mem::take(&mut points[g]);
+            p.sort_unstable();
+            p.dedup();
+            (g, p)
+        })
+        .collect()
+}
+
+/// Do the d points `idx` (a simplex of the hull) span a (d − 1)-flat?
+fn spans_hyperplane(pts: &[f64], d: usize, idx: &[u32]) -> bool {
+    let p = |i: u32| &pts[i as usize * d..(i as usize + 1) * d];
+    let base = p(idx[0]);
+    let diffs: Vec<Vec<f64>> = idx[1..]
+        .iter()
+        .map(|&i| {
+            let v: Vec<f64> = p(i).iter().zip(base).map(|(a, b)| a - b).collect();
+            let nr = v
+                .iter()
+                .map(|x| x * x)
+                .sum::<f64>()
+                .sqrt()
+                .max(f64::MIN_POSITIVE);
+            v.iter().map(|x| x / nr).collect()
+        })
+        .collect();
+    super::facets::full_rank(diffs.iter().map(|v| v.as_slice()), d - 1)
 }
 
 /// Map facet rows `n · y ≤ β` in frame coordinates y = Uᵀ(x − o) back to R^n:

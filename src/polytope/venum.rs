@@ -80,13 +80,33 @@ fn spans_flat(idx: &[usize], verts: &[DVector<f64>], q: usize) -> bool {
 
 /// Canonical form of an H-set, or `Err(Unbounded)`.
 pub fn canonical_from_h(h: &HRep) -> Result<Canonical> {
+    canonical_inner(h, true)
+}
+
+fn canonical_inner(h: &HRep, may_rescale: bool) -> Result<Canonical> {
     let mut h = normalise(h)?;
     let n = h.dim();
     for _ in 0..=n + 1 {
-        match step(&h)? {
+        let outcome = match step(&h) {
+            // badly scaled sets (nearly parallel rows whose vertices lie far beyond the rows'
+            // offsets) defeat the dual's tolerances: convert them in box-scaled coordinates
+            Err(e @ PolytopeError::Numerical(_)) if may_rescale => {
+                return rescaled(&h)?.ok_or(e);
+            }
+            other => other?,
+        };
+        match outcome {
             Step::Done(c) => return Ok(c),
             Step::Empty => return Ok(Canonical::empty(n)),
             Step::MoveToEqualities(rows) => h = move_rows(&h, &rows),
+            Step::Thin(rows) => {
+                if may_rescale {
+                    if let Some(c) = rescaled(&h)? {
+                        return Ok(c);
+                    }
+                }
+                h = move_rows(&h, &rows);
+            }
         }
     }
     Err(PolytopeError::Numerical(
@@ -98,6 +118,99 @@ enum Step {
     Done(Canonical),
     Empty,
     MoveToEqualities(Vec<usize>),
+    /// Thin relative to its largest extent; these rows would be its implicit equalities.
+    Thin(Vec<usize>),
+}
+
+/// Box widths below this fraction of the largest one are zero (LP accuracy is about 1e-11).
+const ZERO_WIDTH: f64 = 1e-10;
+
+/// A set that looks flat may only be thin along some axes (an ellipse of semi-axes 1e4 and
+/// 1e-4): rescale every axis to the box hull's width (2n LPs, on this slow path only) and
+/// convert in those coordinates. Returns `None` when the set is already round along the axes
+/// (then it is genuinely flat, and its implicit equalities are taken instead).
+fn rescaled(h: &HRep) -> Result<Option<Canonical>> {
+    let n = h.dim();
+    let mut lo = DVector::zeros(n);
+    let mut hi = DVector::zeros(n);
+    for j in 0..n {
+        for (sign, out) in [(1.0, &mut lo), (-1.0, &mut hi)] {
+            let mut c = vec![0.0; n];
+            c[j] = sign;
+            match solve(None, &c, &h.a, h.b.as_slice(), &h.ae, h.be.as_slice())? {
+                LpStatus::Optimal { x, .. } => out[j] = x[j],
+                LpStatus::Unbounded => return Err(PolytopeError::Unbounded),
+                LpStatus::Infeasible => return Ok(Some(Canonical::empty(n))),
+            }
+        }
+    }
+    let widths = &hi - &lo;
+    let wmax = widths.amax();
+    if wmax <= 0.0 {
+        return Ok(None);
+    }
+    // axes of zero width (below what the LPs resolve) keep their unit: they are fixed
+    // coordinates, i.e. equalities
+    let d = DVector::from_fn(n, |j, _| {
+        if widths[j] > ZERO_WIDTH * wmax {
+            widths[j] / 2.0
+        } else {
+            1.0
+        }
+    });
+    if d.iter().all(|&x| (x - wmax / 2.0).abs() <= 1e-3 * wmax) {
+        return Ok(None);
+    }
+    let m = (&hi + &lo) / 2.0;
+    // x = D z + m:  A x ≤ b  ⇔  (A D) z ≤ b − A m
+    let scale_cols = |a: &DMatrix<f64>| DMatrix::from_fn(a.nrows(), n, |i, j| a[(i, j)] * d[j]);
+    let hz = HRep {
+        a: scale_cols(&h.a),
+        b: &h.b - &h.a * &m,
+        ae: scale_cols(&h.ae),
+        be: &h.be - &h.ae * &m,
+    };
+    let cz = canonical_inner(&hz, false)?;
+    if cz.is_empty() {
+        return Ok(Some(Canonical::empty(n)));
+    }
+    let mut vertices = cz.vertices.clone();
+    for mut col in vertices.column_iter_mut() {
+        for j in 0..n {
+            col[j] = col[j] * d[j] + m[j];
+        }
+    }
+    let vscale = vertices.amax().max(MIN_SCALE);
+    let frame = affine_frame(&vertices, DIST_TOL * vscale);
+    let (ae, be) = Canonical::equalities_of(&frame);
+    let proj = &frame.basis * frame.basis.transpose();
+    let mut rows = Vec::new();
+    let mut rhs = Vec::new();
+    for i in 0..cz.h.n_ineq() {
+        // aᶻ·z ≤ bᶻ with z = D⁻¹(x − m), then projected onto the affine hull's directions
+        let ax = DVector::from_fn(n, |j, _| cz.h.a[(i, j)] / d[j]);
+        let bx = cz.h.b[i] + ax.dot(&m);
+        let ap = &proj * &ax;
+        let bp = bx - (&ax - &ap).dot(&frame.origin);
+        let nr = ap.norm();
+        rows.push((ap / nr).transpose());
+        rhs.push(bp / nr);
+    }
+    let a = if rows.is_empty() {
+        DMatrix::zeros(0, n)
+    } else {
+        DMatrix::from_rows(&rows)
+    };
+    Ok(Some(Canonical {
+        h: HRep {
+            a,
+            b: DVector::from_vec(rhs),
+            ae,
+            be,
+        },
+        vertices,
+        frame: Some(frame),
+    }))
 }
 
 /// Unit rows; zero rows are dropped when satisfied (and make the set empty otherwise).
@@ -257,7 +370,7 @@ fn step(h: &HRep) -> Result<Step> {
         return Ok(Step::Empty);
     }
     if t <= FLAT_TOL {
-        return implicit_equalities(&rows, q).map(Step::MoveToEqualities);
+        return implicit_equalities(&rows, q).map(Step::Thin);
     }
     dual_hull(h, &frame, &rows, &y, q, scale).map(Step::Done)
 }
@@ -284,10 +397,24 @@ fn implicit_equalities(rows: &[(usize, DVector<f64>, f64)], q: usize) -> Result<
     c[q..].iter_mut().for_each(|x| *x = -1.0);
     match solve(None, &c, &a, &b, &DMatrix::zeros(0, nv), &[])? {
         LpStatus::Optimal { x, .. } => {
-            let rows_eq: Vec<usize> = (0..m)
-                .filter(|&k| x[q + k] < 2.0 * tau)
-                .map(|k| rows[k].0)
-                .collect();
+            // σᵢ ≥ 2τ proves row i is not an equality (a point with that slack exists); a small
+            // σᵢ may be the LP stopping early on a nearly degenerate face, so each such row is
+            // confirmed by its own LP: min aᵢ·y over the (relaxed) set must reach bᵢ.
+            let mut rows_eq = Vec::new();
+            for k in (0..m).filter(|&k| x[q + k] < 2.0 * tau) {
+                let (_, r, rhs) = &rows[k];
+                let a_rel = DMatrix::from_fn(m, q, |i, j| rows[i].1[j]);
+                let b_rel: Vec<f64> = rows.iter().map(|r| r.2 + tau).collect();
+                let c: Vec<f64> = r.iter().copied().collect();
+                let slack = match solve(None, &c, &a_rel, &b_rel, &DMatrix::zeros(0, q), &[])? {
+                    LpStatus::Optimal { value, .. } => rhs - value,
+                    LpStatus::Unbounded => f64::INFINITY,
+                    LpStatus::Infeasible => 0.0,
+                };
+                if slack <= 10.0 * tau {
+                    rows_eq.push(rows[k].0);
+                }
+            }
             if rows_eq.is_empty() {
                 Err(PolytopeError::Numerical(
                     "thin set without implicit equalities".into(),
@@ -299,6 +426,18 @@ fn implicit_equalities(rows: &[(usize, DVector<f64>, f64)], q: usize) -> Result<
         other => Err(PolytopeError::Solver(format!(
             "implicit-equality LP: {other:?}"
         ))),
+    }
+}
+
+/// The polar test says "0 is not strictly inside the dual hull": either the set is unbounded or
+/// the dual is too degenerate for its tolerance. The recession cone decides which.
+fn unbounded_or_degenerate(rows: &[(usize, DVector<f64>, f64)], q: usize) -> Result<PolytopeError> {
+    if cone_is_origin(rows, q)? {
+        Ok(PolytopeError::Numerical(
+            "degenerate dual hull of a bounded set".into(),
+        ))
+    } else {
+        Ok(PolytopeError::Unbounded)
     }
 }
 
@@ -402,7 +541,7 @@ fn dual_hull(
     let wscale = w.iter().fold(0.0_f64, |m, x| m.max(x.abs())).max(MIN_SCALE);
     let dframe = affine_frame(&w, DIST_TOL * wscale);
     if dframe.rank() < q {
-        return Err(PolytopeError::Unbounded);
+        return Err(unbounded_or_degenerate(rows, q)?);
     }
     let wflat: Vec<f64> = w.as_slice().to_vec(); // columns are points: row-major k × q
                                                  // Tolerance relative to the dual scale. (A tighter one, matched to the primal scale, was
@@ -454,7 +593,7 @@ fn dual_vertices(
         full_hull(wflat, q, &dframe.simplex, dtol)?
     };
     if merged.offsets.iter().any(|&beta| beta <= dtol) {
-        return Err(PolytopeError::Unbounded);
+        return Err(unbounded_or_degenerate(rows, q)?);
     }
     // Candidates c + ν/β from the dual facets, then checked against the definitions, which
     // rounding in the dual cannot fool: a vertex is a feasible point whose active rows have rank
