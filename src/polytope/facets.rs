@@ -148,22 +148,43 @@ fn fit_normal(pts: &[f64], d: usize, idx: &[u32]) -> Option<Vec<f64>> {
     Some(vt.row(jmin).iter().copied().collect())
 }
 
-/// Do the unit vectors span R^d? Modified Gram–Schmidt, stopping as soon as rank d is reached.
+/// Do the vectors span R^d? Modified Gram–Schmidt (twice) on stack buffers, stopping as soon
+/// as rank d is reached; a vector counts when its residual exceeds [`RANK_TOL`] times its norm.
 pub fn full_rank<'a>(vectors: impl Iterator<Item = &'a [f64]>, d: usize) -> bool {
-    let mut basis: Vec<Vec<f64>> = Vec::with_capacity(d);
+    rank_at_least(vectors, d, d)
+}
+
+/// Do the vectors of R^d span a subspace of dimension at least `k`?
+pub fn rank_at_least<'a>(vectors: impl Iterator<Item = &'a [f64]>, d: usize, k: usize) -> bool {
+    const M: usize = super::quickhull::MAX_DIM;
+    assert!(d <= M, "dimension above {M}");
+    if k == 0 {
+        return true;
+    }
+    let mut basis = [[0.0f64; M]; M];
+    let mut rank = 0;
     for v in vectors {
-        let mut r = v.to_vec();
+        let mut r = [0.0f64; M];
+        r[..d].copy_from_slice(&v[..d]);
+        let n0 = r[..d].iter().map(|x| x * x).sum::<f64>().sqrt();
+        if n0 == 0.0 {
+            continue;
+        }
         for _ in 0..2 {
-            for b in &basis {
-                let c: f64 = b.iter().zip(&r).map(|(x, y)| x * y).sum();
-                r.iter_mut().zip(b).for_each(|(x, y)| *x -= c * y);
+            for b in &basis[..rank] {
+                let c: f64 = b[..d].iter().zip(&r[..d]).map(|(x, y)| x * y).sum();
+                r[..d]
+                    .iter_mut()
+                    .zip(&b[..d])
+                    .for_each(|(x, y)| *x -= c * y);
             }
         }
-        let nr = r.iter().map(|x| x * x).sum::<f64>().sqrt();
-        if nr > RANK_TOL {
-            r.iter_mut().for_each(|x| *x /= nr);
-            basis.push(r);
-            if basis.len() == d {
+        let nr = r[..d].iter().map(|x| x * x).sum::<f64>().sqrt();
+        if nr > RANK_TOL * n0 {
+            r[..d].iter_mut().for_each(|x| *x /= nr);
+            basis[rank] = r;
+            rank += 1;
+            if rank == k {
                 return true;
             }
         }

@@ -137,9 +137,12 @@ pub fn hull_of_points(points: &DMatrix<f64>) -> Result<Canonical> {
 fn facet_rows(m: &MergedFacets, pts: &[f64], r: usize, tol: f64) -> Vec<(usize, Vec<u32>)> {
     let k = pts.len() / r;
     let mut groups_of: Vec<Vec<usize>> = vec![Vec::new(); k];
+    // only merged groups (more than r points) can host a sliver or be a split facet's twin
     for (g, mem) in m.members.iter().enumerate() {
-        for &p in mem {
-            groups_of[p as usize].push(g);
+        if mem.len() > r {
+            for &p in mem {
+                groups_of[p as usize].push(g);
+            }
         }
     }
     let on_plane = |big: usize, small: usize| {
@@ -172,14 +175,23 @@ fn facet_rows(m: &MergedFacets, pts: &[f64], r: usize, tol: f64) -> Vec<(usize, 
                 continue; // a degenerate simplex in a ridge: its points are on other facets
             }
         }
-        let twin = (0..g).find(|&o| {
-            into[o] == Some(o)
-                && (m.offsets[o] - m.offsets[g]).abs() <= tol
-                && m.normals[o]
+        // twins from a split facet share points: look among the merged groups through g's points
+        let twin = (m.members[g].len() > r)
+            .then(|| {
+                m.members[g]
                     .iter()
-                    .zip(&m.normals[g])
-                    .all(|(a, b)| (a - b).abs() <= SAME_NORMAL)
-        });
+                    .flat_map(|&p| groups_of[p as usize].iter())
+                    .copied()
+                    .filter(|&o| o < g && into[o] == Some(o))
+                    .find(|&o| {
+                        (m.offsets[o] - m.offsets[g]).abs() <= tol
+                            && m.normals[o]
+                                .iter()
+                                .zip(&m.normals[g])
+                                .all(|(a, b)| (a - b).abs() <= SAME_NORMAL)
+                    })
+            })
+            .flatten();
         into[g] = Some(twin.unwrap_or(g));
     }
     let mut points: Vec<Vec<u32>> = vec![Vec::new(); ng];
@@ -218,7 +230,7 @@ fn spans_hyperplane(pts: &[f64], d: usize, idx: &[u32]) -> bool {
             v.iter().map(|x| x / nr).collect()
         })
         .collect();
-    super::facets::full_rank(diffs.iter().map(|v| v.as_slice()), d - 1)
+    super::facets::rank_at_least(diffs.iter().map(|v| v.as_slice()), d, d - 1)
 }
 
 /// Map facet rows `n · y ≤ β` in frame coordinates y = Uᵀ(x − o) back to R^n:

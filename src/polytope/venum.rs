@@ -19,7 +19,7 @@
 use super::affine::{affine_frame, orthonormal_complement, AffineFrame};
 use super::canonical::Canonical;
 use super::error::{PolytopeError, Result};
-use super::facets::full_rank;
+use super::facets::{full_rank, rank_at_least};
 use super::hrep::HRep;
 use super::hull::{full_hull, lift_rows};
 use super::lp::{solve, LpStatus};
@@ -58,6 +58,37 @@ fn active_rows(rows: &[(&DVector<f64>, f64)], y: &DVector<f64>) -> Vec<usize> {
         .collect()
 }
 
+/// Indices of the points that have no earlier point within `tol` (∞-norm), in order: a sweep
+/// over the points sorted by their first coordinate, O(k log k) for well-separated points.
+pub(crate) fn first_of_duplicates(points: &[DVector<f64>], tol: f64) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&a, &b| points[a][0].total_cmp(&points[b][0]).then(a.cmp(&b)));
+    let mut dup = vec![false; points.len()];
+    for (pos, &i) in order.iter().enumerate() {
+        for &j in &order[pos + 1..] {
+            if points[j][0] - points[i][0] > tol {
+                break;
+            }
+            let close = points[i]
+                .iter()
+                .zip(points[j].iter())
+                .all(|(a, b)| (a - b).abs() <= tol);
+            if close {
+                // the later one (in the original order) is the duplicate
+                dup[i.max(j)] = true;
+            }
+        }
+    }
+    (0..points.len()).filter(|&i| !dup[i]).collect()
+}
+
+/// Largest residual aᵢ·y − bᵢ over the rows.
+fn worst_residual(rows: &[(&DVector<f64>, f64)], y: &DVector<f64>) -> f64 {
+    rows.iter()
+        .map(|(r, rhs)| r.dot(y) - rhs)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
 /// Do the vertices `idx` span an affine flat of dimension q − 1?
 fn spans_flat(idx: &[usize], verts: &[DVector<f64>], q: usize) -> bool {
     if idx.len() < q {
@@ -67,15 +98,17 @@ fn spans_flat(idx: &[usize], verts: &[DVector<f64>], q: usize) -> bool {
         return true;
     }
     let base = &verts[idx[0]];
-    let diffs: Vec<Vec<f64>> = idx[1..]
-        .iter()
-        .filter_map(|&i| {
-            let d = &verts[i] - base;
-            let nr = d.norm();
-            (nr > VERTEX_MERGE_TOL).then(|| (d / nr).iter().copied().collect())
-        })
-        .collect();
-    full_rank(diffs.iter().map(|v| v.as_slice()), q - 1)
+    let mut diff = vec![0.0; q];
+    let mut diffs: Vec<f64> = Vec::with_capacity((idx.len() - 1) * q);
+    for &i in &idx[1..] {
+        for j in 0..q {
+            diff[j] = verts[i][j] - base[j];
+        }
+        if diff.iter().map(|x| x * x).sum::<f64>().sqrt() > VERTEX_MERGE_TOL {
+            diffs.extend_from_slice(&diff);
+        }
+    }
+    rank_at_least(diffs.chunks_exact(q), q, q - 1)
 }
 
 /// Canonical form of an H-set, or `Err(Unbounded)`.
@@ -617,10 +650,7 @@ fn dual_vertices(
         if active != members && refine(&urows, &active, q, &mut y) {
             active = active_rows(&urows, &y);
         }
-        let worst = urows
-            .iter()
-            .map(|(r, rhs)| r.dot(&y) - rhs)
-            .fold(f64::NEG_INFINITY, f64::max);
+        let worst = worst_residual(&urows, &y);
         if worst > ACTIVE_TOL {
             return Err(PolytopeError::Numerical(format!(
                 "vertex enumeration produced a point violating a row by {worst:.1e} (relative)"
@@ -629,12 +659,16 @@ fn dual_vertices(
         if !full_rank(active.iter().map(|&i| urows[i].0.as_slice()), q) {
             continue; // not a vertex: a point inside a face
         }
-        // a dual facet split in two by rounding yields two copies of one vertex
-        if verts_red.iter().all(|v| (v - &y).amax() > VERTEX_MERGE_TOL) {
-            verts_red.push(y);
-            active_of.push(active);
-        }
+        verts_red.push(y);
+        active_of.push(active);
     }
+    // a dual facet split in two by rounding yields two copies of one vertex: keep the first
+    let keep = first_of_duplicates(&verts_red, VERTEX_MERGE_TOL);
+    let verts_red: Vec<DVector<f64>> = keep.iter().map(|&i| verts_red[i].clone()).collect();
+    let active_of: Vec<Vec<usize>> = keep
+        .iter()
+        .map(|&i| std::mem::take(&mut active_of[i]))
+        .collect();
     let mut on_row: Vec<Vec<usize>> = vec![Vec::new(); urows.len()];
     for (vi, act) in active_of.iter().enumerate() {
         for &r in act {
