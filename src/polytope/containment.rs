@@ -69,7 +69,8 @@ impl Polytope {
         if c.is_empty() {
             return Err(PolytopeError::Empty);
         }
-        if c.h.violation(x) <= 0.0 {
+        let scale = self.scale_with(x.amax())?;
+        if c.h.violation(x) <= SET_TOL * scale * 1e-3 {
             return Ok(0.0);
         }
         let n = self.dim();
@@ -83,7 +84,8 @@ impl Polytope {
             &c.h.ae,
             c.h.be.as_slice(),
         )? {
-            LpStatus::Optimal { value, .. } => Ok((value + x.norm_squared()).max(0.0).sqrt()),
+            // from the minimiser, not from the optimal value: √(value + ‖x‖²) cancels badly
+            LpStatus::Optimal { x: y, .. } => Ok((DVector::from_vec(y) - x).norm()),
             other => Err(PolytopeError::Solver(format!("distance QP: {other:?}"))),
         }
     }
