@@ -18,7 +18,10 @@ fn write(d: &Path, name: &str, text: &str) -> PathBuf {
 }
 
 fn run(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_tubesynth")).args(args).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_tubesynth"))
+        .args(args)
+        .output()
+        .unwrap();
     (
         out.status.success(),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -48,11 +51,23 @@ fn every_subcommand_writes_both_minimal_representations() {
     let cases: Vec<(Vec<String>, usize, usize)> = vec![
         (vec!["convert".into(), s(&sq).into()], 4, 4),
         (vec!["minkowski".into(), s(&sq).into(), s(&sb).into()], 4, 4),
-        (vec!["pontryagin".into(), s(&sq).into(), s(&sb).into()], 4, 4),
+        (
+            vec!["pontryagin".into(), s(&sq).into(), s(&sb).into()],
+            4,
+            4,
+        ),
         (vec!["intersect".into(), s(&sq).into(), s(&sb).into()], 4, 4),
         (vec!["hull".into(), s(&sq).into(), s(&sb).into()], 4, 4),
-        (vec!["map".into(), s(&sq).into(), "--matrix".into(), s(&m).into()], 4, 4),
-        (vec!["project".into(), s(&sq).into(), "--dims".into(), "1".into()], 2, 2),
+        (
+            vec!["map".into(), s(&sq).into(), "--matrix".into(), s(&m).into()],
+            4,
+            4,
+        ),
+        (
+            vec!["project".into(), s(&sq).into(), "--dims".into(), "1".into()],
+            2,
+            2,
+        ),
     ];
     for (i, (args, nf, nv)) in cases.into_iter().enumerate() {
         for ext in ["json", "ron"] {
@@ -71,7 +86,14 @@ fn every_subcommand_writes_both_minimal_representations() {
         }
     }
     // the pontryagin difference is the box [-0.75, 0.75] × [-0.5, 0.5]
-    let (ok, _, _) = run(&["poly", "pontryagin", s(&sq), s(&sb), "-o", s(&d.join("p.json"))]);
+    let (ok, _, _) = run(&[
+        "poly",
+        "pontryagin",
+        s(&sq),
+        s(&sb),
+        "-o",
+        s(&d.join("p.json")),
+    ]);
     assert!(ok);
     let p = read_json(&d.join("p.json"));
     assert_eq!(p["v"].as_array().unwrap().len(), 4);
@@ -90,16 +112,35 @@ fn info_reports_every_field() {
     let (ok, out, err) = run(&["poly", "info", s(&sq)]);
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    for key in ["dim", "empty", "bounded", "n_facets", "n_vertices", "volume", "chebyshev_center", "chebyshev_radius", "box_lo", "box_hi"] {
+    for key in [
+        "dim",
+        "empty",
+        "bounded",
+        "n_facets",
+        "n_vertices",
+        "volume",
+        "chebyshev_center",
+        "chebyshev_radius",
+        "box_lo",
+        "box_hi",
+    ] {
         assert!(v.get(key).is_some(), "missing {key}");
     }
     assert_eq!(v["volume"], 4.0);
     // unbounded and empty sets are reported, not errors
-    let half = write(&d, "half.json", r#"{"format":"tubesynth-polytope","version":1,"dim":2,"h":{"a":[[1,0]],"b":[1]},"v":null}"#);
+    let half = write(
+        &d,
+        "half.json",
+        r#"{"format":"tubesynth-polytope","version":1,"dim":2,"h":{"a":[[1,0]],"b":[1]},"v":null}"#,
+    );
     let (ok, out, _) = run(&["poly", "info", s(&half)]);
     assert!(ok);
     assert!(out.contains("\"bounded\":false"), "{out}");
-    let empty = write(&d, "empty.json", r#"{"format":"tubesynth-polytope","version":1,"dim":1,"h":{"a":[[1],[-1]],"b":[0,-1]},"v":null}"#);
+    let empty = write(
+        &d,
+        "empty.json",
+        r#"{"format":"tubesynth-polytope","version":1,"dim":1,"h":{"a":[[1],[-1]],"b":[0,-1]},"v":null}"#,
+    );
     let (ok, out, _) = run(&["poly", "info", s(&empty)]);
     assert!(ok);
     assert!(out.contains("\"empty\":true"), "{out}");
@@ -108,8 +149,12 @@ fn info_reports_every_field() {
 #[test]
 fn zonotope_files_convert_to_h_and_v() {
     let d = dir("zono");
-    let z = write(&d, "z.json", r#"{"format":"tubesynth-polytope","version":1,"dim":2,
-        "z":{"center":[1,0],"generators":[[1,0,1],[0,1,1]]}}"#);
+    let z = write(
+        &d,
+        "z.json",
+        r#"{"format":"tubesynth-polytope","version":1,"dim":2,
+        "z":{"center":[1,0],"generators":[[1,0,1],[0,1,1]]}}"#,
+    );
     let out = d.join("zc.json");
     let (ok, _, err) = run(&["poly", "convert", s(&z), "-o", s(&out)]);
     assert!(ok, "{err}");
@@ -118,7 +163,15 @@ fn zonotope_files_convert_to_h_and_v() {
     assert_eq!(f["h"]["a"].as_array().unwrap().len(), 6);
     assert!(f["z"].is_object(), "the zonotope is kept");
     // past the limit: a clear refusal
-    let (ok, _, err) = run(&["poly", "convert", s(&z), "-o", s(&d.join("no.json")), "--max-facets", "2"]);
+    let (ok, _, err) = run(&[
+        "poly",
+        "convert",
+        s(&z),
+        "-o",
+        s(&d.join("no.json")),
+        "--max-facets",
+        "2",
+    ]);
     assert!(!ok);
     assert!(err.contains("above the limit of 2"), "{err}");
     assert!(!d.join("no.json").exists());
@@ -147,28 +200,69 @@ fn bad_input_gives_one_line_and_no_output() {
         let out = d.join(format!("{name}.out.json"));
         let (ok, _, err) = run(&["poly", "minkowski", s(&good), s(&bad), "-o", s(&out)]);
         assert!(!ok, "{name} should fail");
-        assert_eq!(err.trim_end().lines().count(), 1, "{name}: one line, got {err:?}");
+        assert_eq!(
+            err.trim_end().lines().count(),
+            1,
+            "{name}: one line, got {err:?}"
+        );
         assert!(err.contains(expect), "{name}: {err}");
-        assert!(err.contains(name), "{name}: the message names the file: {err}");
+        assert!(
+            err.contains(name),
+            "{name}: the message names the file: {err}"
+        );
         assert!(!out.exists(), "{name}: no output written");
-        let leftovers: Vec<_> = std::fs::read_dir(&d).unwrap().filter_map(|e| e.ok()).filter(|e| e.file_name().to_string_lossy().ends_with(".tmp")).collect();
+        let leftovers: Vec<_> = std::fs::read_dir(&d)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+            .collect();
         assert!(leftovers.is_empty(), "temporary files left behind");
     }
     // bad matrix and bad projection indices and a bad output extension
     let m = write(&d, "m.json", "[[1, 2, 3]]");
-    let (ok, _, err) = run(&["poly", "map", s(&good), "--matrix", s(&m), "-o", s(&d.join("o.json"))]);
+    let (ok, _, err) = run(&[
+        "poly",
+        "map",
+        s(&good),
+        "--matrix",
+        s(&m),
+        "-o",
+        s(&d.join("o.json")),
+    ]);
     assert!(!ok && err.contains("row 0 has 3 entries"), "{err}");
-    let (ok, _, err) = run(&["poly", "project", s(&good), "--dims", "0,5", "-o", s(&d.join("o.json"))]);
+    let (ok, _, err) = run(&[
+        "poly",
+        "project",
+        s(&good),
+        "--dims",
+        "0,5",
+        "-o",
+        s(&d.join("o.json")),
+    ]);
     assert!(!ok && err.contains("out of range"), "{err}");
     let (ok, _, err) = run(&["poly", "convert", s(&good), "-o", s(&d.join("o.txt"))]);
     assert!(!ok && err.contains("unknown file extension"), "{err}");
     let (ok, _, err) = run(&["poly", "info", s(&d.join("missing.json"))]);
     assert!(!ok && err.contains("cannot read"), "{err}");
     // an empty tightened result is written as the empty set, not an error
-    let big = write(&d, "big.json", r#"{"format":"tubesynth-polytope","version":1,"dim":2,"v":[[-5,-5],[5,-5],[5,5],[-5,5]]}"#);
-    let (ok, _, err) = run(&["poly", "pontryagin", s(&good), s(&big), "-o", s(&d.join("e.json"))]);
+    let big = write(
+        &d,
+        "big.json",
+        r#"{"format":"tubesynth-polytope","version":1,"dim":2,"v":[[-5,-5],[5,-5],[5,5],[-5,5]]}"#,
+    );
+    let (ok, _, err) = run(&[
+        "poly",
+        "pontryagin",
+        s(&good),
+        s(&big),
+        "-o",
+        s(&d.join("e.json")),
+    ]);
     assert!(ok, "{err}");
-    assert_eq!(read_json(&d.join("e.json"))["v"].as_array().unwrap().len(), 0);
+    assert_eq!(
+        read_json(&d.join("e.json"))["v"].as_array().unwrap().len(),
+        0
+    );
 }
 
 #[test]

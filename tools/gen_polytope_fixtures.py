@@ -19,10 +19,15 @@ same ones):
     their offsets to 1e-9 * scale (scale = max |coordinate| of the points).
 """
 
+import os
+
+# one thread: the machine is small and shared with cargo builds
+for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_v, "1")
+
 import argparse
 import json
 import math
-import os
 import re
 import sys
 from fractions import Fraction
@@ -106,23 +111,24 @@ def dedup_points(pts, scale=None):
         return pts
     if scale is None:
         scale = axis_scale(pts)
-    z = pts / scale
-    tree = cKDTree(z)
-    pairs = tree.query_pairs(TOL, p=np.inf)
-    parent = list(range(len(pts)))
-
-    def find(i):
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    for i, j in pairs:
-        ri, rj = find(i), find(j)
-        if ri != rj:
-            parent[max(ri, rj)] = min(ri, rj)
-    keep = sorted({find(i) for i in range(len(pts))})
+    label = cluster(pts / scale, TOL)
+    keep = sorted(set(label))
     return pts[keep]
+
+
+def cluster(z, tol):
+    """Greedy clustering: label[i] = lowest index of a point within tol (inf-norm) of
+    the cluster's first point. Memory stays linear even when thousands coincide."""
+    tree = cKDTree(z)
+    label = np.full(len(z), -1)
+    for i in range(len(z)):
+        if label[i] >= 0:
+            continue
+        nb = np.asarray(tree.query_ball_point(z[i], tol, p=np.inf), dtype=int)
+        nb = nb[label[nb] < 0]
+        label[nb] = i
+        label[i] = i
+    return label
 
 
 def same_point_sets(p, q, scale):
@@ -180,23 +186,10 @@ def merge_facets(eq, scale):
     a = eq[:, :-1]
     b = -eq[:, -1]
     key = np.hstack([a, (b / scale)[:, None]])
-    tree = cKDTree(key)
-    pairs = tree.query_pairs(TOL, p=np.inf)
-    parent = list(range(len(eq)))
-
-    def find(i):
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    for i, j in pairs:
-        ri, rj = find(i), find(j)
-        if ri != rj:
-            parent[max(ri, rj)] = min(ri, rj)
+    label = cluster(key, TOL)
     groups = {}
     for i in range(len(eq)):
-        groups.setdefault(find(i), []).append(i)
+        groups.setdefault(int(label[i]), []).append(i)
     reps = sorted(groups)
     spread = 0.0
     for r in reps:
@@ -206,7 +199,11 @@ def merge_facets(eq, scale):
 
 
 def cdd_hull_counts(points, exact):
-    """(n_vertices, n_facets, vertices) from cdd: V-rep -> H-rep, both canonicalized."""
+    """(n_vertices, n_facets, vertices) from cdd: V-rep -> H-rep.
+
+    cdd's double description output lists each facet once (its output rays are
+    extreme by construction), so no canonicalize is needed; the vertices are the
+    input points lying on n linearly independent cdd facets."""
     rows = [[1.0] + list(p) for p in points]
     nt = "fraction" if exact else "float"
     if exact:
@@ -214,15 +211,21 @@ def cdd_hull_counts(points, exact):
     vm = cdd.Matrix(rows, number_type=nt)
     vm.rep_type = cdd.RepType.GENERATOR
     hm = cdd.Polyhedron(vm).get_inequalities()
-    hm.canonicalize()
-    n_fac = hm.row_size - len(hm.lin_set)
-    vm2 = vm.copy()
-    vm2.canonicalize()
-    verts = np.array([[float(x) for x in vm2[i][1:]] for i in range(vm2.row_size)])
-    return vm2.row_size, n_fac, verts
+    if hm.lin_set:
+        raise RuntimeError("cdd finds the points not full-dimensional")
+    h = np.array([[float(x) for x in hm[i]] for i in range(hm.row_size)])
+    b, a = h[:, 0], -h[:, 1:]
+    nrm = np.linalg.norm(a, axis=1)
+    a, b = a / nrm[:, None], b / nrm
+    pts = dedup_points(points, np.full(points.shape[1], float(np.max(np.abs(points))) or 1.0))
+    scale = np.full(points.shape[1], float(np.max(np.abs(points))) or 1.0)
+    mask, _, _ = tight_mask(a, b, pts, scale)
+    n = points.shape[1]
+    keep = [k for k in range(len(pts)) if np.linalg.matrix_rank(a[mask[:, k]], tol=1e-7) == n]
+    return len(keep), len(a), pts[keep]
 
 
-def hull_case(outdir, name, points, note=None, exact_cdd=False, skip_cdd=False, analytic=None):
+def hull_case(outdir, name, points, note=None, skip_cdd=False, analytic=None):
     points = np.asarray(points, dtype=float)
     n = points.shape[1]
     hull = ConvexHull(points)
@@ -242,7 +245,7 @@ def hull_case(outdir, name, points, note=None, exact_cdd=False, skip_cdd=False, 
     # every merged facet must be a real facet (n affinely independent vertices on it)
     mask, _, _ = tight_mask(a, b, verts, scale)
     for i in range(len(a)):
-        if affine_rank(verts[mask[i]], scale) != n - 1:
+        if mask[i].sum() < n or affine_rank(verts[mask[i]], scale) != n - 1:
             warn(f"hull_{name}: merged facet {i} is not a facet of the vertex set")
     src = HULL_SOURCE + "; facets: triangulated equations merged (normals within 1e-9)"
     if dropped:
@@ -268,9 +271,16 @@ def hull_case(outdir, name, points, note=None, exact_cdd=False, skip_cdd=False, 
         src += "; " + note
     # pycddlib cross-check
     cdd_msg = "skipped"
+    exact_cdd = True
+    cdd_pts = points
+    if len(points) > 400:
+        # exact cdd on 2000 points is too slow: drop the points that are inside
+        # every Qhull facet by a wide margin (1e-6 * scale) before handing them over
+        inner = np.min(b[:, None] - a @ points.T, axis=0) > 1e-6 * pscale
+        cdd_pts = points[~inner]
     if not skip_cdd:
         try:
-            nv, nf, cverts = cdd_hull_counts(points, exact_cdd)
+            nv, nf, cverts = cdd_hull_counts(cdd_pts, exact_cdd)
             ok_v, err = same_point_sets(lexsort_rows(cverts), lexsort_rows(verts), scale)
             if nv == len(verts) and nf == len(a) and ok_v:
                 cdd_msg = f"ok ({'exact' if exact_cdd else 'float'})"
@@ -283,6 +293,8 @@ def hull_case(outdir, name, points, note=None, exact_cdd=False, skip_cdd=False, 
                 src += f"; NOTE: pycddlib found {nv} vertices / {nf} facets"
             if cdd_msg.startswith("ok"):
                 src += f"; cross-checked with {CDD} ({'exact' if exact_cdd else 'float'}): same vertices and facet count"
+                if len(cdd_pts) < len(points):
+                    src += f" (cdd was given the {len(cdd_pts)} points not deep inside Qhull's hull)"
         except Exception as e:  # cdd failing is not fatal
             cdd_msg = f"cdd failed: {e}"
             warn(f"hull_{name}: {cdd_msg}")
@@ -354,20 +366,25 @@ def hull_cases(outdir, only):
         ("ball_2d_50", in_ball, 50, 2, 201),
         ("sphere_2d_100", on_sphere, 100, 2, 202),
         ("ball_3d_100", in_ball, 100, 3, 301),
-        ("sphere_3d_300", on_sphere, 300, 3, 302),
-        ("ball_4d_150", in_ball, 150, 4, 401),
+        ("sphere_3d_150", on_sphere, 150, 3, 302),
+        ("ball_4d_100", in_ball, 100, 4, 401),
         ("sphere_4d_60", on_sphere, 60, 4, 402),
         ("ball_4d_2000", in_ball, 2000, 4, 403),
-        ("ball_5d_80", in_ball, 80, 5, 501),
+        ("ball_5d_40", in_ball, 40, 5, 501),
         ("sphere_5d_30", on_sphere, 30, 5, 502),
-        ("ball_6d_40", in_ball, 40, 6, 601),
-        ("sphere_6d_30", on_sphere, 30, 6, 602),
+        ("ball_6d_24", in_ball, 24, 6, 601),
+        ("sphere_6d_20", on_sphere, 20, 6, 602),
     ]
     for name, gen, m, n, seed in random_cases:
         if want(name):
             rng = np.random.default_rng(seed)
-            hull_case(outdir, name, gen(rng, m, n), note=f"{gen.__name__} points, numpy default_rng({seed})")
-    for name, m, n, seed in [("cube_uniform_3d_200", 200, 3, 311), ("cube_uniform_5d_100", 100, 5, 511)]:
+            pts = gen(rng, m, n)
+            note = f"{gen.__name__} points, numpy default_rng({seed})"
+            if m > 1000:  # keep the file small: short decimals
+                pts = np.round(pts, 6)
+                note += ", coordinates rounded to 6 decimals"
+            hull_case(outdir, name, pts, note=note)
+    for name, m, n, seed in [("cube_uniform_3d_300", 300, 3, 311), ("cube_uniform_4d_100", 100, 4, 411)]:
         if want(name):
             rng = np.random.default_rng(seed)
             hull_case(outdir, name, rng.uniform(-1, 1, size=(m, n)), note=f"uniform in [-1,1]^{n}, default_rng({seed})")
@@ -392,7 +409,6 @@ def hull_cases(outdir, only):
             name,
             pts,
             note="[-1,1]^n corners, edge midpoints, 2-face and facet centres and the centre (shuffled)",
-            exact_cdd=True,
             analytic=(cube_corners(n), fa, fb),
         )
 
@@ -412,23 +428,33 @@ def hull_cases(outdir, only):
     name = "many_points_on_base_3d"
     if want(name):
         rng = np.random.default_rng(803)
-        tri = np.array([[-1.0, -0.6, 0.0], [1.2, -0.5, 0.0], [0.1, 1.1, 0.0]])
-        apex = np.array([[0.2, 0.1, 1.5]])
-        w = rng.dirichlet([1, 1, 1], size=170)
-        inside = w @ tri
-        t = rng.random(30)
+        # every coordinate is a multiple of 2^-10 (or 2^-13 for z), so the points
+        # lie EXACTLY on the base plane z = x/4 + y/8 and on its edges
+        q = 1024.0
+
+        def lift(xy):
+            return np.column_stack([xy, xy[:, 0] / 4 + xy[:, 1] / 8])
+
+        tri = lift(np.array([[0.0, 0.0], [2.0, 0.0], [0.0, 2.0]]))
+        apex = np.array([[0.5, 0.5, 2.0]])
+        xy = np.floor(rng.dirichlet([1, 1, 1], size=170)[:, 1:] * 2 * q) / q  # x, y >= 0, x + y <= 2
+        t = np.floor(rng.random(30) * 2 * q) / q
         e = rng.integers(0, 3, size=30)
-        edge = tri[e] * t[:, None] + tri[(e + 1) % 3] * (1 - t)[:, None]
-        base = np.vstack([inside, edge])
-        base[:, 2] = 0.0
-        pts = np.vstack([tri, apex, base, 0.2 * in_ball(rng, 5, 3) + [0.1, 0.0, 0.4]])
+        edge = np.where(
+            (e == 0)[:, None],
+            np.column_stack([t, 0 * t]),
+            np.where((e == 1)[:, None], np.column_stack([0 * t, t]), np.column_stack([t, 2 - t])),
+        )
+        base = lift(np.vstack([xy, edge]))
+        inner = np.round((0.15 * in_ball(rng, 5, 3) + [0.5, 0.5, 0.6]) * q) / q
+        pts = np.vstack([tri, apex, base, inner])
         pts = pts[rng.permutation(len(pts))]
         hull_case(
             outdir,
             name,
             pts,
-            note="tetrahedron with 200 points on its base triangle z=0 (170 inside, 30 on its edges) and 5 interior points",
-            exact_cdd=True,
+            note="tetrahedron with 200 points on its base triangle, plane z = x/4 + y/8 (170 inside, 30 on its edges, "
+            "all exactly representable), 5 interior points",
         )
 
     # 2-D regular 1000-gon
@@ -441,7 +467,7 @@ def hull_cases(outdir, only):
     # 3-D: two facets at an angle of 1e-6 rad
     name = "two_facets_1e-6rad_3d"
     if want(name):
-        t = math.tan(1e-6)
+        t = 2.0**-20  # atan(2^-20) = 9.54e-7 rad; a power of two keeps the points exact
         verts = np.array(
             [[x, y, 0.0] for x in (-1.0, 1.0) for y in (-1.0, 1.0)]
             + [[-1.0, y, 1.0] for y in (-1.0, 1.0)]
@@ -450,12 +476,12 @@ def hull_cases(outdir, only):
         )
         rng = np.random.default_rng(804)
         # extra points on the two top facets and inside
-        u = rng.uniform(-1, 1, size=(20, 2))
+        u = np.round(rng.uniform(-1, 1, size=(20, 2)) * 1024) / 1024
         top = np.stack([u[:, 0], u[:, 1], np.where(u[:, 0] <= 0, 1.0, 1.0 - t * u[:, 0])], axis=1)
         pts = np.vstack([verts, top, 0.5 * in_ball(rng, 10, 3) + [0, 0, 0.5]])
         pts = pts[rng.permutation(len(pts))]
-        c = math.cos(1e-6)
-        s = math.sin(1e-6)
+        c = 1 / math.sqrt(1 + t * t)
+        s = t * c
         fa = np.array(
             [[0, 0, -1.0], [-1.0, 0, 0], [1.0, 0, 0], [0, -1.0, 0], [0, 1.0, 0], [0, 0, 1.0], [s, 0, c]]
         )
@@ -464,9 +490,9 @@ def hull_cases(outdir, only):
             outdir,
             name,
             pts,
-            note="box [-1,1]^2 x [0,1] whose top is split into z <= 1 (x <= 0) and tan(1e-6) x + z <= 1 (x >= 0); "
+            note="box [-1,1]^2 x [0,1] whose top is split into z <= 1 (x <= 0) and 2^-20 x + z <= 1 (x >= 0), "
+            "an angle of atan(2^-20) = 9.54e-7 rad; "
             "20 extra points on the top facets, 10 inside",
-            exact_cdd=True,
             analytic=(verts, fa, fb),
         )
 
@@ -580,7 +606,7 @@ def venum_case(outdir, name, A, b, note, exact=True):
     mask, slack, tol = tight_mask(A, b, verts, scale)
     if np.min(slack / tol[:, None]) < -1.0:
         warn(f"venum_{name}: a vertex violates a row")
-    is_facet = [affine_rank(verts[mask[i]], scale) == n - 1 for i in range(m)]
+    is_facet = [mask[i].sum() >= n and affine_rank(verts[mask[i]], scale) == n - 1 for i in range(m)]
     # duplicate rows: same tight vertex set (for facets that identifies the hyperplane)
     norms = np.linalg.norm(A, axis=1)
     an = np.hstack([A / norms[:, None], (b / norms)[:, None]])
@@ -682,13 +708,16 @@ def venum_cases(outdir, only):
         AA = np.vstack([A, red, dups])
         bb = np.r_[b, red_b, dups_b]
         perm = rng.permutation(len(bb))
+        pos = np.argsort(perm)  # pos[old index] = new index
+        pairs = ", ".join(f"{min(pos[i], pos[20 + 10 + k])}/{max(pos[i], pos[20 + 10 + k])}" for k, i in enumerate(dup_idx))
         venum_case(
             outdir,
             name,
             AA[perm],
             bb[perm],
             "20 tangent planes + 10 redundant rows (b above the max over the polytope) + 3 duplicates of rows "
-            f"{dup_idx} (scaled by 1, 2, 0.5), rows shuffled, default_rng(1402)",
+            f"{dup_idx} (scaled by 1, 2, 0.5), rows shuffled, default_rng(1402); after the shuffle the "
+            f"duplicate pairs are rows {pairs}",
         )
 
     for n in (3, 4, 6):

@@ -6,10 +6,7 @@ use crate::polytope::{reach_zonotope, Polytope, PolytopeError, Zonotope, Zonotop
 use nalgebra::DMatrix;
 
 fn op<T>(what: &str, r: Result<T, PolytopeError>) -> Result<T, CliError> {
-    r.map_err(|source| CliError::Op {
-        op: what.into(),
-        source,
-    })
+    r.map_err(|source| CliError::op(what, source))
 }
 
 /// Print the demonstration.

@@ -11,7 +11,7 @@ pub enum CliError {
         /// The file.
         path: String,
         /// Why.
-        source: SetReadError,
+        source: Box<SetReadError>,
     },
     /// An input file holds a set that is not admissible for the operation.
     #[error("{path}: {source}")]
@@ -19,7 +19,7 @@ pub enum CliError {
         /// The file.
         path: String,
         /// Why.
-        source: PolytopeError,
+        source: Box<PolytopeError>,
     },
     /// The operation itself failed.
     #[error("{op}: {source}")]
@@ -27,7 +27,7 @@ pub enum CliError {
         /// The operation.
         op: String,
         /// Why.
-        source: PolytopeError,
+        source: Box<PolytopeError>,
     },
     /// The output could not be written.
     #[error("{path}: {source}")]
@@ -35,7 +35,7 @@ pub enum CliError {
         /// The file.
         path: String,
         /// Why.
-        source: SetWriteError,
+        source: Box<SetWriteError>,
     },
     /// Inconsistent arguments.
     #[error("{0}")]
@@ -43,4 +43,35 @@ pub enum CliError {
     /// Writing to stdout failed.
     #[error("output: {0}")]
     Stdout(#[from] std::io::Error),
+}
+
+impl CliError {
+    /// An unreadable or invalid input file.
+    pub fn read(path: String, e: SetReadError) -> Self {
+        Self::Read {
+            path,
+            source: Box::new(e),
+        }
+    }
+    /// An input whose set is not admissible.
+    pub fn input(path: String, e: PolytopeError) -> Self {
+        Self::Input {
+            path,
+            source: Box::new(e),
+        }
+    }
+    /// A failed operation.
+    pub fn op(op: &str, e: PolytopeError) -> Self {
+        Self::Op {
+            op: op.into(),
+            source: Box::new(e),
+        }
+    }
+    /// An output that could not be written.
+    pub fn write(path: String, e: SetWriteError) -> Self {
+        Self::Write {
+            path,
+            source: Box::new(e),
+        }
+    }
 }

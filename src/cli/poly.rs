@@ -77,32 +77,23 @@ fn show(p: &Path) -> String {
 }
 
 fn load(path: &Path) -> Result<SetFile, CliError> {
-    read_set(path).map_err(|source| CliError::Read {
-        path: show(path),
-        source,
-    })
+    read_set(path).map_err(|source| CliError::read(show(path), source))
 }
 
 fn as_polytope(path: &Path, s: &SetFile, limits: &ZonotopeLimits) -> Result<Polytope, CliError> {
-    let p = s.to_polytope(limits).map_err(|source| CliError::Input {
-        path: show(path),
-        source,
-    })?;
+    let p = s
+        .to_polytope(limits)
+        .map_err(|source| CliError::input(show(path), source))?;
     // force the conversion here, so that an unbounded or broken input is blamed on its file
-    p.canonical().map_err(|source| CliError::Input {
-        path: show(path),
-        source,
-    })?;
+    p.canonical()
+        .map_err(|source| CliError::input(show(path), source))?;
     Ok(p)
 }
 
 fn check_output(path: &Path) -> Result<(), CliError> {
     FileFormat::from_path(path)
         .map(|_| ())
-        .map_err(|e| CliError::Write {
-            path: show(path),
-            source: e.into(),
-        })
+        .map_err(|e| CliError::write(show(path), e.into()))
 }
 
 fn same_dim(a: &Path, da: usize, b: &Path, db: usize) -> Result<(), CliError> {
@@ -111,27 +102,21 @@ fn same_dim(a: &Path, da: usize, b: &Path, db: usize) -> Result<(), CliError> {
     } else {
         Err(CliError::Input {
             path: show(b),
-            source: PolytopeError::DimensionMismatch {
+            source: Box::new(PolytopeError::DimensionMismatch {
                 what: format!("operand (first operand {} is {da}-D)", show(a)),
                 expected: da,
                 got: db,
-            },
+            }),
         })
     }
 }
 
 fn save(path: &Path, p: &Polytope, z: Option<&Zonotope>) -> Result<(), CliError> {
-    write_set(path, p, z).map_err(|source| CliError::Write {
-        path: show(path),
-        source,
-    })
+    write_set(path, p, z).map_err(|source| CliError::write(show(path), source))
 }
 
 fn op<T>(name: &str, r: Result<T, PolytopeError>) -> Result<T, CliError> {
-    r.map_err(|source| CliError::Op {
-        op: name.into(),
-        source,
-    })
+    r.map_err(|source| CliError::op(name, source))
 }
 
 /// Run one `poly` subcommand.
@@ -277,10 +262,7 @@ pub struct Info {
 }
 
 fn info(path: &Path, s: &SetFile, limits: &ZonotopeLimits) -> Result<Info, CliError> {
-    let input_err = |source| CliError::Input {
-        path: show(path),
-        source,
-    };
+    let input_err = |source| CliError::input(show(path), source);
     let p = s.to_polytope(limits).map_err(input_err)?;
     let dim = p.dim();
     let mut info = Info {

@@ -387,6 +387,7 @@ impl Work<'_> {
 
 /// Unit normal of the hyperplane through the d points `vs` (row-major coordinates in `pts`):
 /// the last column of Q in the Householder QR of the d × (d − 1) matrix of edge vectors.
+#[allow(clippy::needless_range_loop)] // Householder QR reads clearest with explicit indices
 fn plane_normal(pts: &[f64], d: usize, vs: &[u32], out: &mut [f64]) -> Result<()> {
     let p = |v: u32, j: usize| pts[v as usize * d + j];
     if d == 2 {

@@ -129,7 +129,7 @@ fn canonical_inner(h: &HRep, may_rescale: bool) -> Result<Canonical> {
             other => other?,
         };
         match outcome {
-            Step::Done(c) => return Ok(c),
+            Step::Done(c) => return Ok(*c),
             Step::Empty => return Ok(Canonical::empty(n)),
             Step::MoveToEqualities(rows) => h = move_rows(&h, &rows),
             Step::Thin(rows) => {
@@ -148,7 +148,7 @@ fn canonical_inner(h: &HRep, may_rescale: bool) -> Result<Canonical> {
 }
 
 enum Step {
-    Done(Canonical),
+    Done(Box<Canonical>),
     Empty,
     MoveToEqualities(Vec<usize>),
     /// Thin relative to its largest extent; these rows would be its implicit equalities.
@@ -368,7 +368,7 @@ fn step(h: &HRep) -> Result<Step> {
         rows.push((i, r / nr, br[i] / nr / scale));
     }
     if q == 0 {
-        return Ok(Step::Done(point(n, frame)));
+        return Ok(Step::Done(Box::new(point(n, frame))));
     }
     if rows.is_empty() {
         return Err(PolytopeError::Unbounded);
@@ -405,7 +405,7 @@ fn step(h: &HRep) -> Result<Step> {
     if t <= FLAT_TOL {
         return implicit_equalities(&rows, q).map(Step::Thin);
     }
-    dual_hull(h, &frame, &rows, &y, q, scale).map(Step::Done)
+    dual_hull(h, &frame, &rows, &y, q, scale).map(|c| Step::Done(Box::new(c)))
 }
 
 /// Rows that hold with equality on the whole set: max Σ σᵢ s.t. aᵢ·y + σᵢ ≤ bᵢ + τ, 0 ≤ σ ≤ 1;
