@@ -419,6 +419,14 @@ def main():
     if not args.no_build and not args.no_ours:
         build(args)
 
+    def bin_stamp():
+        try:
+            st = os.stat(args.bin)
+            return (st.st_mtime_ns, st.st_size)
+        except OSError:
+            return None
+
+    stamp0 = bin_stamp()
     tmp = None
     if args.keep_inputs:
         indir = args.keep_inputs
@@ -450,6 +458,8 @@ def main():
     print()
     print(f"times: median of {args.reps} runs in ms; V/F = vertices/facets (Qhull facets merged); ratio < 1 means ours is faster")
     print_table(rows)
+    if not args.no_ours and stamp0 != bin_stamp():
+        print(f"WARNING: {args.bin} changed during the run (rebuilt?): 'ours' times may mix two builds")
     if args.json:
         for r in rows:
             for k in ("qhull", "cdd"):
