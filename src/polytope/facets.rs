@@ -191,3 +191,28 @@ pub fn rank_at_least<'a>(vectors: impl Iterator<Item = &'a [f64]>, d: usize, k: 
     }
     false
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rank_tests() {
+        let e = [
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ];
+        assert!(full_rank(e.iter().map(|v| v.as_slice()), 3));
+        assert!(!full_rank(e[..3].iter().map(|v| v.as_slice()), 3));
+        assert!(rank_at_least(e[..3].iter().map(|v| v.as_slice()), 3, 2));
+        // an angle of 1e-9 rad still counts; one of 1e-12 does not
+        let t: f64 = 1e-9;
+        let near = [[1.0, 0.0], [t.cos(), t.sin()]];
+        assert!(full_rank(near.iter().map(|v| v.as_slice()), 2));
+        let t: f64 = 1e-12;
+        let same = [[1.0, 0.0], [t.cos(), t.sin()]];
+        assert!(!full_rank(same.iter().map(|v| v.as_slice()), 2));
+    }
+}

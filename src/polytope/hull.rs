@@ -250,3 +250,33 @@ pub fn lift_rows(
     }
     (a, b)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn points_segments_and_squares_in_any_ambient_dimension() {
+        let p = DMatrix::from_column_slice(3, 2, &[1., 2., 3., 1., 2., 3.]);
+        let c = hull_of_points(&p).unwrap();
+        assert_eq!(
+            (c.affine_dim(), c.vertices.ncols(), c.h.n_ineq(), c.h.n_eq()),
+            (0, 1, 0, 3)
+        );
+        let s = DMatrix::from_column_slice(3, 3, &[0., 0., 0., 0.5, 0.5, 0.5, 1., 1., 1.]);
+        let c = hull_of_points(&s).unwrap();
+        assert_eq!(
+            (c.affine_dim(), c.vertices.ncols(), c.h.n_ineq(), c.h.n_eq()),
+            (1, 2, 2, 2)
+        );
+        for i in 0..2 {
+            assert!((c.h.a.row(i).norm() - 1.0).abs() < 1e-15);
+        }
+        assert!(hull_of_points(&DMatrix::zeros(4, 0)).unwrap().is_empty());
+        let bad = DMatrix::from_column_slice(2, 1, &[f64::NAN, 0.]);
+        assert!(matches!(
+            hull_of_points(&bad),
+            Err(PolytopeError::NonFinite(_))
+        ));
+    }
+}

@@ -58,3 +58,20 @@ impl Polytope {
         )?))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn box_minus_box_and_self_difference() {
+        let p = Polytope::boxed(&[-1., -1.], &[1., 1.]).unwrap();
+        let q = Polytope::boxed(&[-0.5, 0.], &[0.5, 0.25]).unwrap();
+        let d = p.pontryagin_diff(&q).unwrap();
+        let (lo, hi) = d.box_hull().unwrap();
+        assert!((lo[0] + 0.5).abs() < 1e-9 && (hi[0] - 0.5).abs() < 1e-9);
+        assert!((lo[1] + 1.0).abs() < 1e-9 && (hi[1] - 0.75).abs() < 1e-9);
+        let z = p.pontryagin_diff(&p).unwrap();
+        assert_eq!(z.affine_dim().unwrap(), Some(0));
+    }
+}

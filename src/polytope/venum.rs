@@ -757,3 +757,78 @@ fn one_d_dual(
     };
     (hull, merged)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn h(rows: &[&[f64]], b: &[f64]) -> HRep {
+        let n = rows[0].len();
+        HRep::new(
+            DMatrix::from_fn(rows.len(), n, |i, j| rows[i][j]),
+            DVector::from_column_slice(b),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn triangle_with_a_redundant_and_a_duplicate_row() {
+        let t = h(
+            &[&[-1., 0.], &[0., -1.], &[1., 1.], &[2., 2.], &[1., 0.]],
+            &[0., 0., 1., 2., 5.],
+        );
+        let c = canonical_from_h(&t).unwrap();
+        assert_eq!((c.h.n_ineq(), c.vertices.ncols()), (3, 3));
+    }
+
+    #[test]
+    fn cones_points_and_infeasible_systems() {
+        // {x ≥ 0, y ≥ 0, x + y ≤ 0} is the single point 0 (b = 0 after rescaling: the cone path)
+        let p = canonical_from_h(&h(&[&[-1., 0.], &[0., -1.], &[1., 1.]], &[0., 0., 0.])).unwrap();
+        assert_eq!((p.affine_dim(), p.vertices.ncols()), (0, 1));
+        assert!(p.vertices.amax() < 1e-12);
+        // the quadrant is an unbounded cone
+        let q = canonical_from_h(&h(&[&[-1., 0.], &[0., -1.]], &[0., 0.]));
+        assert_eq!(q.unwrap_err(), PolytopeError::Unbounded);
+        // infeasible
+        let e = canonical_from_h(&h(&[&[1.], &[-1.]], &[0., -1.])).unwrap();
+        assert!(e.is_empty());
+        // a zero row that is violated
+        let z = canonical_from_h(&h(&[&[0., 0.], &[1., 0.]], &[-1., 1.])).unwrap();
+        assert!(z.is_empty());
+    }
+
+    #[test]
+    fn equalities_restrict_to_a_flat() {
+        let sq = HRep::with_equalities(
+            DMatrix::from_row_slice(4, 3, &[1., 0., 0., -1., 0., 0., 0., 1., 0., 0., -1., 0.]),
+            DVector::from_vec(vec![1., 1., 1., 1.]),
+            DMatrix::from_row_slice(1, 3, &[0., 0., 1.]),
+            DVector::from_vec(vec![2.]),
+        )
+        .unwrap();
+        let c = canonical_from_h(&sq).unwrap();
+        assert_eq!(
+            (c.affine_dim(), c.vertices.ncols(), c.h.n_ineq(), c.h.n_eq()),
+            (2, 4, 4, 1)
+        );
+        assert!(c.vertices.row(2).iter().all(|&z| (z - 2.0).abs() < 1e-12));
+        let inconsistent = HRep::with_equalities(
+            DMatrix::from_row_slice(1, 2, &[1., 0.]),
+            DVector::from_vec(vec![1.]),
+            DMatrix::from_row_slice(2, 2, &[0., 1., 0., 1.]),
+            DVector::from_vec(vec![0., 1.]),
+        )
+        .unwrap();
+        assert!(canonical_from_h(&inconsistent).unwrap().is_empty());
+    }
+
+    #[test]
+    fn duplicates_are_found_in_one_sweep() {
+        let pts: Vec<DVector<f64>> = [[0., 0.], [1., 0.], [0., 1e-12], [1., 1.], [1. + 1e-12, 0.]]
+            .iter()
+            .map(|p| DVector::from_column_slice(p))
+            .collect();
+        assert_eq!(first_of_duplicates(&pts, 1e-9), vec![0, 1, 3]);
+    }
+}

@@ -138,3 +138,22 @@ impl Ctx<'_> {
         Some((r.norm(), basis.len()))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DMatrix;
+
+    #[test]
+    fn volumes_of_simple_shapes() {
+        let sq = Polytope::boxed(&[0., 0.], &[2., 3.]).unwrap();
+        assert!((sq.volume().unwrap() - 6.0).abs() < 1e-12);
+        // a triangle with its edge midpoints: the midpoints are not vertices, the area is 1/2
+        let t =
+            DMatrix::from_column_slice(2, 6, &[0., 0., 1., 0., 0., 1., 0.5, 0., 0.5, 0.5, 0., 0.5]);
+        assert!((Polytope::from_points(t).unwrap().volume().unwrap() - 0.5).abs() < 1e-12);
+        let flat = Polytope::boxed(&[0., 0., 1.], &[1., 1., 1.]).unwrap();
+        assert_eq!(flat.volume().unwrap(), 0.0);
+        assert_eq!(Polytope::empty(3).volume().unwrap(), 0.0);
+    }
+}

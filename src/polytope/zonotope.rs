@@ -227,3 +227,31 @@ impl Zonotope {
         Ok(self.membership_margin(x)?.is_some_and(|t| t <= 1.0 + 1e-9))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exact_algebra() {
+        let z = Zonotope::new(
+            DVector::from_vec(vec![1., 0.]),
+            DMatrix::from_row_slice(2, 2, &[1., 1., 0., 1.]),
+        )
+        .unwrap();
+        let (h, x) = z.support(&DVector::from_vec(vec![0., 1.])).unwrap();
+        assert_eq!(h, 1.0);
+        assert_eq!(x[1], 1.0);
+        assert_eq!(z.interval_radius(), DVector::from_vec(vec![2., 1.]));
+        let w = Zonotope::from_box(&[0., 0.], &[0.5, 0.0]).unwrap();
+        let s = z.minkowski_sum(&w).unwrap();
+        assert_eq!(s.n_generators(), 3);
+        assert_eq!(s.interval_radius()[0], 2.5);
+        let m = z
+            .linear_map(&DMatrix::from_row_slice(1, 2, &[1., 1.]))
+            .unwrap();
+        assert_eq!((m.dim(), m.interval_radius()[0]), (1, 3.0));
+        assert!(Zonotope::new(DVector::zeros(2), DMatrix::zeros(3, 1)).is_err());
+        assert!(Zonotope::from_box(&[0.], &[-1.]).is_err());
+    }
+}
