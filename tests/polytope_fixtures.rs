@@ -60,101 +60,80 @@ fn fixtures() -> Vec<Fixture> {
         .collect()
 }
 
-fn check_volume(name: &str, ours: f64, reference: f64) {
+/// The fixtures of one kind (at least `min` of them).
+fn of_kind(all: &[Fixture], kind: &str, min: usize) -> Vec<usize> {
+    let idx: Vec<usize> = (0..all.len()).filter(|&i| all[i].kind == kind).collect();
+    assert!(
+        idx.len() >= min,
+        "expected the {kind} fixtures, found {}",
+        idx.len()
+    );
+    idx
+}
+
+/// Our canonical form of `p` against the fixture: vertex set, facet rows (unit rows `ra, rb`)
+/// and volume, with the vertex and facet tolerances relative to the vertex scale.
+fn check(f: &Fixture, p: &Polytope, ra: &DMatrix<f64>, rb: &DVector<f64>, vtol: f64, ftol: f64) {
+    let c = p.canonical().unwrap_or_else(|e| panic!("{}: {e}", f.name));
+    let scale = c.vertices.amax().max(1e-300);
+    let reference_v = columns(f.dim, &f.vertices);
+    assert_eq!(
+        c.vertices.ncols(),
+        reference_v.ncols(),
+        "{}: vertex count",
+        f.name
+    );
+    assert!(
+        same_point_sets(&c.vertices, &reference_v, vtol * scale),
+        "{}: vertices differ",
+        f.name
+    );
+    assert_eq!(c.h.n_ineq(), ra.nrows(), "{}: facet count", f.name);
+    assert!(
+        same_point_sets(
+            &rows_as_points(&c.h.a, &c.h.b),
+            &rows_as_points(ra, rb),
+            ftol * scale.max(1.0)
+        ),
+        "{}: facets differ",
+        f.name
+    );
+    let (ours, reference) = (p.volume().unwrap(), f.volume);
     assert!(
         (ours - reference).abs() <= 1e-9 * reference.abs().max(1e-300),
-        "{name}: volume {ours} vs reference {reference}"
+        "{}: volume {ours} vs reference {reference}",
+        f.name
     );
 }
 
 #[test]
 fn facet_enumeration_matches_qhull() {
     let all = fixtures();
-    let hulls: Vec<&Fixture> = all.iter().filter(|f| f.kind == "hull").collect();
-    assert!(
-        hulls.len() >= 15,
-        "expected the hull fixtures, found {}",
-        hulls.len()
-    );
-    for f in hulls {
-        let n = f.dim;
-        let p = Polytope::from_rows(n, f.points.as_ref().unwrap()).unwrap();
-        let c = p.canonical().unwrap_or_else(|e| panic!("{}: {e}", f.name));
-        let scale = c.vertices.amax().max(1.0);
-        let reference_v = columns(n, &f.vertices);
-        assert_eq!(
-            c.vertices.ncols(),
-            reference_v.ncols(),
-            "{}: vertex count",
-            f.name
-        );
-        assert!(
-            same_point_sets(&c.vertices, &reference_v, 1e-12 * scale),
-            "{}: vertices differ",
-            f.name
-        );
-        let (ra, rb) = unit_rows(f.facets.as_ref().unwrap(), n);
-        assert_eq!(c.h.n_ineq(), ra.nrows(), "{}: facet count", f.name);
-        assert!(
-            same_point_sets(
-                &rows_as_points(&c.h.a, &c.h.b),
-                &rows_as_points(&ra, &rb),
-                1e-9 * scale
-            ),
-            "{}: facets differ",
-            f.name
-        );
-        check_volume(&f.name, p.volume().unwrap(), f.volume);
+    for i in of_kind(&all, "hull", 15) {
+        let f = &all[i];
+        let p = Polytope::from_rows(f.dim, f.points.as_ref().unwrap()).unwrap();
+        let (ra, rb) = unit_rows(f.facets.as_ref().unwrap(), f.dim);
+        check(f, &p, &ra, &rb, 1e-12, 1e-9);
     }
 }
 
 #[test]
 fn vertex_enumeration_matches_cddlib() {
     let all = fixtures();
-    let cases: Vec<&Fixture> = all.iter().filter(|f| f.kind == "vertex_enum").collect();
-    assert!(
-        cases.len() >= 15,
-        "expected the vertex-enumeration fixtures, found {}",
-        cases.len()
-    );
-    for f in cases {
-        let n = f.dim;
-        let h = f.h.as_ref().unwrap();
+    for i in of_kind(&all, "vertex_enum", 15) {
+        let f = &all[i];
+        let (n, h) = (f.dim, f.h.as_ref().unwrap());
         let hr = HRep::new(
             DMatrix::from_fn(h.a.len(), n, |i, j| h.a[i][j]),
             DVector::from_column_slice(&h.b),
         )
         .unwrap();
         let p = Polytope::from_hrep(hr);
-        let c = p.canonical().unwrap_or_else(|e| panic!("{}: {e}", f.name));
-        let scale = c.vertices.amax().max(1e-300);
-        let reference_v = columns(n, &f.vertices);
-        assert_eq!(
-            c.vertices.ncols(),
-            reference_v.ncols(),
-            "{}: vertex count",
-            f.name
-        );
-        assert!(
-            same_point_sets(&c.vertices, &reference_v, 1e-9 * scale),
-            "{}: vertices differ",
-            f.name
-        );
         // the minimal H-form is exactly the reference's irredundant rows, normalised
         let (ua, ub) = unit_rows(h, n);
         let idx = f.irredundant_rows.as_ref().unwrap();
         let ra = DMatrix::from_fn(idx.len(), n, |i, j| ua[(idx[i], j)]);
         let rb = DVector::from_fn(idx.len(), |i, _| ub[idx[i]]);
-        assert_eq!(c.h.n_ineq(), idx.len(), "{}: facet count", f.name);
-        assert!(
-            same_point_sets(
-                &rows_as_points(&c.h.a, &c.h.b),
-                &rows_as_points(&ra, &rb),
-                1e-12 * scale.max(1.0)
-            ),
-            "{}: facets differ",
-            f.name
-        );
-        check_volume(&f.name, p.volume().unwrap(), f.volume);
+        check(f, &p, &ra, &rb, 1e-9, 1e-12);
     }
 }
