@@ -1,0 +1,337 @@
+//! The polar hull, its vertex candidates and the definitional checks that accept them.
+
+use super::*;
+use crate::polytope::affine::{affine_frame, AffineFrame};
+use crate::polytope::canonical::Canonical;
+use crate::polytope::error::{PolytopeError, Result};
+use crate::polytope::facets::{full_rank, rank_at_least};
+use crate::polytope::hrep::HRep;
+use crate::polytope::hull::{full_hull, lift_rows};
+use crate::polytope::tolerance::{DIST_TOL, DUP_TOL, MIN_SCALE};
+use nalgebra::{DMatrix, DVector};
+
+/// Refined vertices closer than this (relative to the rescaled set, whose rows have
+/// max |bᵢ| = 1) are one vertex.
+pub(super) const VERTEX_MERGE_TOL: f64 = 1e-9;
+
+/// A row is active at a vertex when its residual is within this (relative to the rescaled
+/// set, max |bᵢ| = 1).
+pub(super) const ACTIVE_TOL: f64 = 1e-10;
+
+/// Least-squares solution of the rows `idx` taken as equalities, accepted when it moves y by
+/// little and satisfies those rows to rounding (so inconsistent systems leave y unchanged).
+pub(super) fn refine(
+    rows: &[(&DVector<f64>, f64)],
+    idx: &[usize],
+    q: usize,
+    y: &mut DVector<f64>,
+) -> bool {
+    if idx.len() < q {
+        return false;
+    }
+    let a = DMatrix::from_fn(idx.len(), q, |i, j| rows[idx[i]].0[j]);
+    let b = DVector::from_fn(idx.len(), |i, _| rows[idx[i]].1);
+    match a.clone().svd(true, true).solve(&b, 1e-14) {
+        Ok(sol) if (&sol - &*y).amax() <= 1e-6 && (&a * &sol - &b).amax() <= 1e-3 * ACTIVE_TOL => {
+            *y = sol;
+            true
+        }
+        _ => false,
+    }
+}
+
+/// Rows active at y.
+pub(super) fn active_rows(rows: &[(&DVector<f64>, f64)], y: &DVector<f64>) -> Vec<usize> {
+    (0..rows.len())
+        .filter(|&i| rows[i].0.dot(y) - rows[i].1 >= -ACTIVE_TOL)
+        .collect()
+}
+
+/// Indices of the points that have no earlier point within `tol` (∞-norm), in order: a sweep
+/// over the points sorted by their first coordinate, O(k log k) for well-separated points.
+pub(super) fn first_of_duplicates(points: &[DVector<f64>], tol: f64) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&a, &b| points[a][0].total_cmp(&points[b][0]).then(a.cmp(&b)));
+    let mut dup = vec![false; points.len()];
+    for (pos, &i) in order.iter().enumerate() {
+        for &j in &order[pos + 1..] {
+            if points[j][0] - points[i][0] > tol {
+                break;
+            }
+            let close = points[i]
+                .iter()
+                .zip(points[j].iter())
+                .all(|(a, b)| (a - b).abs() <= tol);
+            if close {
+                // the later one (in the original order) is the duplicate
+                dup[i.max(j)] = true;
+            }
+        }
+    }
+    (0..points.len()).filter(|&i| !dup[i]).collect()
+}
+
+/// Largest residual aᵢ·y − bᵢ over the rows.
+pub(super) fn worst_residual(rows: &[(&DVector<f64>, f64)], y: &DVector<f64>) -> f64 {
+    rows.iter()
+        .map(|(r, rhs)| r.dot(y) - rhs)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// Do the vertices `idx` span an affine flat of dimension q − 1?
+pub(super) fn spans_flat(idx: &[usize], verts: &[DVector<f64>], q: usize) -> bool {
+    if idx.len() < q {
+        return false;
+    }
+    if q == 1 {
+        return true;
+    }
+    let base = &verts[idx[0]];
+    let mut diff = vec![0.0; q];
+    let mut diffs: Vec<f64> = Vec::with_capacity((idx.len() - 1) * q);
+    for &i in &idx[1..] {
+        for j in 0..q {
+            diff[j] = verts[i][j] - base[j];
+        }
+        if diff.iter().map(|x| x * x).sum::<f64>().sqrt() > VERTEX_MERGE_TOL {
+            diffs.extend_from_slice(&diff);
+        }
+    }
+    rank_at_least(diffs.chunks_exact(q), q, q - 1)
+}
+
+pub(super) fn dual_hull(
+    h: &HRep,
+    frame: &AffineFrame,
+    rows: &[(usize, DVector<f64>, f64)],
+    c: &DVector<f64>,
+    q: usize,
+    scale: f64,
+) -> Result<Canonical> {
+    // dual points, with duplicate rows removed (keep the first of each)
+    let mut order: Vec<usize> = (0..rows.len()).collect();
+    let key = |k: usize| {
+        let (_, r, rhs) = &rows[k];
+        let mut v: Vec<f64> = r.iter().copied().collect();
+        v.push(*rhs);
+        v
+    };
+    let keys: Vec<Vec<f64>> = (0..rows.len()).map(key).collect();
+    order.sort_by(|&i, &j| {
+        keys[i]
+            .iter()
+            .zip(&keys[j])
+            .map(|(a, b)| a.total_cmp(b))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+            .then(i.cmp(&j))
+    });
+    let scale_b = 1.0; // rhs are rescaled to max |bᵢ| = 1
+    let mut uniq: Vec<usize> = Vec::new();
+    for &k in &order {
+        if let Some(&last) = uniq.last() {
+            if keys[k]
+                .iter()
+                .zip(&keys[last])
+                .all(|(a, b)| (a - b).abs() <= DUP_TOL * scale_b)
+            {
+                continue;
+            }
+        }
+        uniq.push(k);
+    }
+    uniq.sort_unstable();
+    let mut s = Vec::with_capacity(uniq.len());
+    let mut w = DMatrix::zeros(q, uniq.len());
+    for (col, &k) in uniq.iter().enumerate() {
+        let (_, r, rhs) = &rows[k];
+        let sk = rhs - r.dot(c);
+        s.push(sk);
+        w.set_column(col, &(r / sk));
+    }
+    let wscale = w.iter().fold(0.0_f64, |m, x| m.max(x.abs())).max(MIN_SCALE);
+    let dframe = affine_frame(&w, DIST_TOL * wscale);
+    if dframe.rank() < q {
+        return Err(unbounded_or_degenerate(rows, q)?);
+    }
+    let wflat: Vec<f64> = w.as_slice().to_vec(); // columns are points: row-major k × q
+                                                 // Tolerance relative to the dual scale. (A tighter one, matched to the primal scale, was
+                                                 // tried and breaks on the heavily coplanar facets of duals of simplicial polytopes.)
+                                                 //
+                                                 // Rounding in sliver simplices of heavily coplanar duals (the dual of a simplicial polytope
+                                                 // in 7-D has facets with hundreds of coplanar points) can still corrupt the dual hull; the
+                                                 // checks below detect it, and the hull is rebuilt with a larger tolerance, which treats the
+                                                 // near-coplanar points as coplanar before slivers form. The refinement on the true rows
+                                                 // restores full accuracy of the vertices.
+    let mut last = None;
+    for boost in DUAL_TOL_BOOSTS {
+        match dual_vertices(
+            rows,
+            &uniq,
+            &wflat,
+            &dframe,
+            c,
+            q,
+            DIST_TOL * wscale * boost,
+        ) {
+            Err(e @ PolytopeError::Numerical(_)) => last = Some(e),
+            other => {
+                return other
+                    .map(|(h_rows, vertices)| finish(h, frame, rows, h_rows, vertices, scale))
+            }
+        }
+    }
+    Err(last.expect("at least one attempt"))
+}
+
+/// Tolerance multipliers of the successive dual-hull attempts.
+pub(super) const DUAL_TOL_BOOSTS: [f64; 3] = [1.0, 1e2, 1e4];
+
+/// Vertices (reduced, rescaled coordinates) and irredundant row indices from one dual hull.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn dual_vertices(
+    rows: &[(usize, DVector<f64>, f64)],
+    uniq: &[usize],
+    wflat: &[f64],
+    dframe: &AffineFrame,
+    c: &DVector<f64>,
+    q: usize,
+    dtol: f64,
+) -> Result<(Vec<usize>, Vec<DVector<f64>>)> {
+    let (_, merged) = if q == 1 {
+        one_d_dual(wflat)
+    } else {
+        full_hull(wflat, q, &dframe.simplex, dtol)?
+    };
+    if merged.offsets.iter().any(|&beta| beta <= dtol) {
+        return Err(unbounded_or_degenerate(rows, q)?);
+    }
+    // Candidates c + ν/β from the dual facets, then checked against the definitions, which
+    // rounding in the dual cannot fool: a vertex is a feasible point whose active rows have rank
+    // q (this drops points inside an edge that a sliver dual facet can produce), and a row is a
+    // facet iff the vertices on it span a (q − 1)-flat (this drops duplicate and weakly
+    // redundant rows). Each vertex is refined by least squares on all its active rows.
+    let urows: Vec<(&DVector<f64>, f64)> = uniq.iter().map(|&k| (&rows[k].1, rows[k].2)).collect();
+    let mut verts_red: Vec<DVector<f64>> = Vec::with_capacity(merged.offsets.len());
+    let mut active_of: Vec<Vec<usize>> = Vec::with_capacity(merged.offsets.len());
+    for (nu, (&beta, members)) in merged
+        .normals
+        .iter()
+        .zip(merged.offsets.iter().zip(&merged.members))
+    {
+        let mut y = c + DVector::from_column_slice(nu) / beta;
+        // refine on the rows the dual hull puts through this vertex, then on the rows that are
+        // active at the refined point (if that system is consistent)
+        let members: Vec<usize> = members.iter().map(|&m| m as usize).collect();
+        refine(&urows, &members, q, &mut y);
+        let mut active = active_rows(&urows, &y);
+        if active != members && refine(&urows, &active, q, &mut y) {
+            active = active_rows(&urows, &y);
+        }
+        let worst = worst_residual(&urows, &y);
+        if worst > ACTIVE_TOL {
+            return Err(PolytopeError::Numerical(format!(
+                "vertex enumeration produced a point violating a row by {worst:.1e} (relative)"
+            )));
+        }
+        if !full_rank(active.iter().map(|&i| urows[i].0.as_slice()), q) {
+            continue; // not a vertex: a point inside a face
+        }
+        verts_red.push(y);
+        active_of.push(active);
+    }
+    // a dual facet split in two by rounding yields two copies of one vertex: keep the first
+    let keep = first_of_duplicates(&verts_red, VERTEX_MERGE_TOL);
+    let verts_red: Vec<DVector<f64>> = keep.iter().map(|&i| verts_red[i].clone()).collect();
+    let active_of: Vec<Vec<usize>> = keep
+        .iter()
+        .map(|&i| std::mem::take(&mut active_of[i]))
+        .collect();
+    let mut on_row: Vec<Vec<usize>> = vec![Vec::new(); urows.len()];
+    for (vi, act) in active_of.iter().enumerate() {
+        for &r in act {
+            on_row[r].push(vi);
+        }
+    }
+    let irredundant: Vec<usize> = (0..urows.len())
+        .filter(|&r| spans_flat(&on_row[r], &verts_red, q))
+        .map(|r| uniq[r])
+        .collect();
+    if irredundant.len() < q + 1 || verts_red.len() < q + 1 {
+        return Err(PolytopeError::Numerical(format!(
+            "vertex enumeration found {} facets and {} vertices of a {q}-D polytope",
+            irredundant.len(),
+            verts_red.len()
+        )));
+    }
+    Ok((irredundant, verts_red))
+}
+
+pub(super) fn finish(
+    h: &HRep,
+    frame: &AffineFrame,
+    rows: &[(usize, DVector<f64>, f64)],
+    irredundant: Vec<usize>,
+    verts_red: Vec<DVector<f64>>,
+    scale: f64,
+) -> Canonical {
+    let n = h.dim();
+    let normals: Vec<Vec<f64>> = irredundant
+        .iter()
+        .map(|&k| rows[k].1.iter().copied().collect())
+        .collect();
+    let offsets: Vec<f64> = irredundant.iter().map(|&k| rows[k].2 * scale).collect();
+    let (a, b) = lift_rows(frame, &normals, &offsets);
+    let (ae, be) = Canonical::equalities_of(frame);
+    let mut vertices = DMatrix::zeros(n, verts_red.len());
+    for (j, y) in verts_red.iter().enumerate() {
+        vertices.set_column(j, &(&frame.origin + &frame.basis * (y * scale)));
+    }
+    let origin = vertices.column(0).into_owned();
+    Canonical {
+        h: HRep { a, b, ae, be },
+        vertices,
+        frame: Some(AffineFrame {
+            origin,
+            basis: frame.basis.clone(),
+            complement: frame.complement.clone(),
+            simplex: vec![],
+        }),
+    }
+}
+
+/// The 1-D dual: the extreme points are the smallest and largest wᵢ.
+pub(super) fn one_d_dual(
+    w: &[f64],
+) -> (
+    crate::polytope::quickhull::SimplicialHull,
+    crate::polytope::facets::MergedFacets,
+) {
+    let (mut lo, mut hi) = (0usize, 0usize);
+    for (i, &x) in w.iter().enumerate() {
+        if x < w[lo] {
+            lo = i;
+        }
+        if x > w[hi] {
+            hi = i;
+        }
+    }
+    let hull = crate::polytope::quickhull::SimplicialHull {
+        dim: 1,
+        verts: vec![],
+        nbrs: vec![],
+        normals: vec![],
+        offsets: vec![],
+        interior: vec![],
+    };
+    let mut vertices = vec![lo as u32, hi as u32];
+    vertices.sort_unstable();
+    vertices.dedup();
+    let merged = crate::polytope::facets::MergedFacets {
+        normals: vec![vec![1.0], vec![-1.0]],
+        offsets: vec![w[hi], -w[lo]],
+        members: vec![vec![hi as u32], vec![lo as u32]],
+        vertices,
+    };
+    (hull, merged)
+}
