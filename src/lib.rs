@@ -12,3 +12,4 @@
 pub mod cli;
 pub mod io;
 pub mod polytope;
+pub mod vehicle;
