@@ -7,13 +7,17 @@
 //! longitudinal block (1, 5) with inputs 0 and 2; the linear part is block-diagonal in that
 //! split and only g couples the blocks.
 
+mod bounds;
 mod discretise;
+mod envelope;
 mod error;
 mod model;
 mod params;
 mod riccati;
 
+pub use bounds::{nonlinearity_bounds, NonlinearityBounds, ROUNDING_MARGIN};
 pub use discretise::{discretise, expm, Discrete};
+pub use envelope::Envelope;
 pub use error::VehicleError;
 pub use model::{
     BicycleModel, Input, State, INPUT_NAMES, LAT, LAT_INPUT, LON, LON_INPUTS, STATE_NAMES,
