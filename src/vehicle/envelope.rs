@@ -19,34 +19,31 @@ impl Envelope {
     /// Checks: finite bounds (±∞ allowed for `s` only), lo ≤ hi, a positive lowest speed
     /// (the model divides by vx_p) and 0 < α_max < π/2.
     pub fn validate(&self) -> Result<(), VehicleError> {
-        const NAMES: [&str; 6] = super::STATE_NAMES;
-        for i in 0..6 {
-            let (lo, hi) = (self.lo[i], self.hi[i]);
-            let infinite_ok = i == 5;
-            if lo.is_nan() || hi.is_nan() || (!infinite_ok && (!lo.is_finite() || !hi.is_finite()))
-            {
-                return Err(VehicleError::Parameter {
-                    field: NAMES[i],
-                    problem: format!("bounds must be finite numbers, are [{lo}, {hi}]"),
-                });
+        for (i, (&lo, &hi)) in self.lo.iter().zip(&self.hi).enumerate() {
+            let field = super::STATE_NAMES[i];
+            let infinite_ok = i == 5; // s, the distance travelled, may be unbounded
+            let finite = lo.is_finite() && hi.is_finite();
+            if lo.is_nan() || hi.is_nan() || (!infinite_ok && !finite) {
+                let problem = format!("bounds must be finite numbers, are [{lo}, {hi}]");
+                return Err(VehicleError::Parameter { field, problem });
             }
             if lo > hi {
-                return Err(VehicleError::Parameter {
-                    field: NAMES[i],
-                    problem: format!("lower bound {lo} is above upper bound {hi}"),
-                });
+                let problem = format!("lower bound {lo} is above upper bound {hi}");
+                return Err(VehicleError::Parameter { field, problem });
             }
         }
         if self.lo[1] <= 0.0 {
+            let problem = format!("the lowest speed must be positive, is {}", self.lo[1]);
             return Err(VehicleError::Parameter {
                 field: "vx_p",
-                problem: format!("the lowest speed must be positive, is {}", self.lo[1]),
+                problem,
             });
         }
         if !(self.alpha_max > 0.0 && self.alpha_max < std::f64::consts::FRAC_PI_2) {
+            let problem = format!("must lie in (0, π/2) rad, is {}", self.alpha_max);
             return Err(VehicleError::Parameter {
                 field: "alpha_max",
-                problem: format!("must lie in (0, π/2) rad, is {}", self.alpha_max),
+                problem,
             });
         }
         Ok(())
