@@ -37,6 +37,14 @@ pub enum CliError {
         /// Why.
         source: Box<SetWriteError>,
     },
+    /// A vehicle file that cannot be used.
+    #[error("{path}: {message}")]
+    Vehicle {
+        /// The file.
+        path: String,
+        /// Why (with line and column where known).
+        message: String,
+    },
     /// Inconsistent arguments.
     #[error("{0}")]
     Usage(String),

@@ -6,6 +6,7 @@
 
 mod demo;
 mod error;
+mod model;
 mod poly;
 
 pub use error::CliError;
@@ -27,6 +28,8 @@ pub enum Command {
     /// Polytope and zonotope operations on polytope files (.json or .ron).
     #[command(subcommand)]
     Poly(poly::PolyCommand),
+    /// The derived model quantities of a vehicle file (or of the built-in default car).
+    Model(model::ModelArgs),
 }
 
 /// Run a parsed command line, writing human output to `out`.
@@ -34,5 +37,6 @@ pub fn run(cli: Cli, out: &mut dyn std::io::Write) -> Result<(), CliError> {
     match cli.command {
         None => demo::run(out),
         Some(Command::Poly(cmd)) => poly::run(cmd, out),
+        Some(Command::Model(args)) => model::run(args, out),
     }
 }

@@ -11,6 +11,7 @@ mod bounds;
 mod discretise;
 mod envelope;
 mod error;
+mod file;
 mod model;
 mod params;
 mod riccati;
@@ -19,6 +20,10 @@ pub use bounds::{nonlinearity_bounds, NonlinearityBounds, ROUNDING_MARGIN};
 pub use discretise::{discretise, expm, Discrete};
 pub use envelope::Envelope;
 pub use error::VehicleError;
+pub use file::{
+    Bounding, Disturbance, EnvelopeFile, InputsFile, Interval, SynthesisFile, TubeGain,
+    VehicleFile, VehicleFileError, Weights, DEFAULT_VEHICLE,
+};
 pub use model::{
     BicycleModel, Input, State, INPUT_NAMES, LAT, LAT_INPUT, LON, LON_INPUTS, STATE_NAMES,
 };
