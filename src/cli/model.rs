@@ -60,6 +60,10 @@ pub struct ModelReport {
     /// Estimate of the componentwise small-gain margin ρ(Σ_k |A_K^k| |Γ| J̄) from the series
     /// truncated where ‖A_K^k‖ < 1e-14 (an estimate; the tube engine computes it soundly).
     pub small_gain_estimate: f64,
+    /// Radii Σ|A_K^k| w_d of the linear tube alone (no nonlinear term), an estimate.
+    pub linear_radii_estimate: Vec<f64>,
+    /// (|K| r)ᵢ of the linear tube alone: the input it needs, an estimate.
+    pub linear_input_need_estimate: Vec<f64>,
     /// Estimate of the tube's box radii r* = (I − M)⁻¹ Σ|A_K^k| w_d (null when ρ(M) ≥ 1).
     pub tube_radii_estimate: Option<Vec<f64>>,
     /// Half-width of each bounded envelope interval (vy_p … e_y) minus r*: room left for the
@@ -188,7 +192,11 @@ pub fn report(f: &VehicleFile) -> Result<ModelReport, String> {
             tube_radii = Some(r_star.iter().copied().collect());
         }
     }
+    let r_lin = &sum * &wd;
+    let need_lin = k.abs() * &r_lin;
     Ok(ModelReport {
+        linear_radii_estimate: r_lin.iter().copied().collect(),
+        linear_input_need_estimate: need_lin.iter().copied().collect(),
         name: f.name.clone(),
         p: f.vehicle.p(),
         fzf: f.vehicle.fzf(),
@@ -303,6 +311,16 @@ pub fn run(args: ModelArgs, out: &mut dyn std::io::Write) -> Result<(), CliError
         out,
         "room left in the inputs (beta_xf, beta_yf, beta_r) ≈ [{}]",
         fmt(&r.input_margin_estimate)
+    )?;
+    let (lin, need) = (
+        Some(r.linear_radii_estimate.clone()),
+        Some(r.linear_input_need_estimate.clone()),
+    );
+    writeln!(
+        out,
+        "linear tube alone (no nonlinear term): radii ≈ [{}], input needed |K| r ≈ [{}]",
+        fmt(&lin),
+        fmt(&need)
     )?;
     Ok(())
 }
