@@ -152,6 +152,15 @@ impl Polytope {
         Ok((!c.is_empty()).then(|| c.affine_dim()))
     }
 
+    /// Some H-representation: the given half-spaces if the polytope was built from them (not
+    /// necessarily minimal, no conversion), else the canonical one.
+    pub(crate) fn any_hrep(&self) -> Result<&HRep> {
+        match &self.source {
+            Source::Halfspaces(h) => Ok(h),
+            _ => self.hrep(),
+        }
+    }
+
     /// The points that answer support queries: raw input points if any, else the vertices.
     pub(crate) fn support_points(&self) -> Result<&DMatrix<f64>> {
         match &self.source {

@@ -1,6 +1,7 @@
 //! Pontryagin difference P ⊖ Q = {x : x + Q ⊆ P} (the tightening of the paper's constraints).
 //!
-//! Exact from the H-form of P: {x : A x ≤ b − h_Q(Aᵀ), E x = f − E q} — one support value
+//! Exact from any H-form of P (the given half-spaces when P was built from them: redundant
+//! rows do no harm, so P is not converted first): {x : A x ≤ b − h_Q(Aᵀ), E x = f − E q} — one support value
 //! of Q per facet of P — followed by the redundancy removal of the canonical conversion. If
 //! P is flat, x + Q ⊆ P needs E q to be constant over Q (Q parallel to P's affine hull);
 //! otherwise the difference is empty. P ⊖ P = {0}: the rows become 0-offset, the conversion
@@ -22,11 +23,9 @@ impl Polytope {
         if q.is_empty()? {
             return Err(PolytopeError::Empty);
         }
-        let c = self.canonical()?;
-        if c.is_empty() {
-            return Ok(Polytope::empty(self.dim()));
-        }
-        let h = &c.h;
+        // any H-form of P will do: the formula is exact for redundant rows too, and the
+        // redundancy is removed when the result is converted
+        let h = self.any_hrep()?;
         let mut b = h.b.clone();
         if h.n_ineq() > 0 {
             let hq = q.support_rows(&h.a)?;

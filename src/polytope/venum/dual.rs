@@ -31,7 +31,13 @@ pub(super) fn refine(
     }
     let a = DMatrix::from_fn(idx.len(), q, |i, j| rows[idx[i]].0[j]);
     let b = DVector::from_fn(idx.len(), |i, _| rows[idx[i]].1);
-    match a.clone().svd(true, true).solve(&b, 1e-14) {
+    // a simple vertex (exactly q rows) is a square solve; a degenerate one, least squares
+    let sol = if idx.len() == q {
+        a.clone().lu().solve(&b).ok_or(())
+    } else {
+        a.clone().svd(true, true).solve(&b, 1e-14).map_err(|_| ())
+    };
+    match sol {
         Ok(sol) if (&sol - &*y).amax() <= 1e-6 && (&a * &sol - &b).amax() <= 1e-3 * ACTIVE_TOL => {
             *y = sol;
             true
@@ -40,11 +46,18 @@ pub(super) fn refine(
     }
 }
 
-/// Rows active at y.
-pub(super) fn active_rows(rows: &[(&DVector<f64>, f64)], y: &DVector<f64>) -> Vec<usize> {
-    (0..rows.len())
-        .filter(|&i| rows[i].0.dot(y) - rows[i].1 >= -ACTIVE_TOL)
-        .collect()
+/// The rows active at y and the largest residual aᵢ·y − bᵢ, in one pass.
+pub(super) fn residual_scan(rows: &[(&DVector<f64>, f64)], y: &DVector<f64>) -> (Vec<usize>, f64) {
+    let mut active = Vec::new();
+    let mut worst = f64::NEG_INFINITY;
+    for (i, (r, rhs)) in rows.iter().enumerate() {
+        let res = r.dot(y) - rhs;
+        worst = worst.max(res);
+        if res >= -ACTIVE_TOL {
+            active.push(i);
+        }
+    }
+    (active, worst)
 }
 
 /// Indices of the points that have no earlier point within `tol` (∞-norm), in order: a sweep
@@ -69,13 +82,6 @@ pub(super) fn first_of_duplicates(points: &[DVector<f64>], tol: f64) -> Vec<usiz
         }
     }
     (0..points.len()).filter(|&i| !dup[i]).collect()
-}
-
-/// Largest residual aᵢ·y − bᵢ over the rows.
-pub(super) fn worst_residual(rows: &[(&DVector<f64>, f64)], y: &DVector<f64>) -> f64 {
-    rows.iter()
-        .map(|(r, rhs)| r.dot(y) - rhs)
-        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// Do the vertices `idx` span an affine flat of dimension q − 1?
@@ -224,11 +230,11 @@ pub(super) fn dual_vertices(
         // active at the refined point (if that system is consistent)
         let members: Vec<usize> = members.iter().map(|&m| m as usize).collect();
         refine(&urows, &members, q, &mut y);
-        let mut active = active_rows(&urows, &y);
+        // one pass over the rows: residuals give both the active set and the worst violation
+        let (mut active, mut worst) = residual_scan(&urows, &y);
         if active != members && refine(&urows, &active, q, &mut y) {
-            active = active_rows(&urows, &y);
+            (active, worst) = residual_scan(&urows, &y);
         }
-        let worst = worst_residual(&urows, &y);
         if worst > ACTIVE_TOL {
             return Err(PolytopeError::Numerical(format!(
                 "vertex enumeration produced a point violating a row by {worst:.1e} (relative)"
