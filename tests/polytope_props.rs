@@ -111,10 +111,9 @@ proptest! {
     #[test]
     fn containment_survives_projection((n, seed, k) in polytope(), seed2 in any::<u64>()) {
         let p = build(n, seed, k);
-        let inner = p.scale_by(0.5).unwrap();
         let dims: Vec<usize> = (0..n).filter(|i| (seed2 >> i) & 1 == 1).collect();
         let dims = if dims.is_empty() { vec![0] } else { dims };
-        let (pp, pi) = (p.project(&dims).unwrap(), inner.project(&dims).unwrap());
+        let pp = p.project(&dims).unwrap();
         // 0 is inside a ball-sampled polytope only typically; compare against the scaled copy
         // about the Chebyshev centre instead
         let c = p.chebyshev().unwrap().center;
@@ -123,7 +122,6 @@ proptest! {
         let x: DVector<f64> = p.vertices().unwrap().column(0).into_owned();
         let px = DVector::from_iterator(dims.len(), dims.iter().map(|&i| x[i]));
         prop_assert!(pp.contains_point(&px).unwrap());
-        let _ = pi;
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! Vehicle files: the shipped ones load and give a stabilising tube gain; every deliberately
 //! broken one under `tests/fixtures/bad_vehicles/` gives its one-line error; the `model` CLI.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
 use tubesynth::vehicle::{Disturbance, VehicleFile, DEFAULT_VEHICLE};
 
@@ -128,5 +128,4 @@ fn model_cli_prints_and_writes_the_derived_quantities() {
     let _ = std::fs::remove_file(&json);
     let (ok, _, err) = run(&["model", "missing.ron"]);
     assert!(!ok && err.contains("missing.ron: cannot read"), "{err}");
-    assert!(Path::new(&root()).exists());
 }
