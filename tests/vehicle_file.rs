@@ -112,7 +112,7 @@ fn model_cli_prints_and_writes_the_derived_quantities() {
         "rho_longitudinal",
         "lipschitz",
         "lipschitz_d",
-        "small_gain_estimate",
+        "small_gain_margin",
     ] {
         let x = v[key].as_f64().unwrap();
         assert!(x.is_finite() && x > 0.0, "{key} = {x}");

@@ -97,8 +97,12 @@ pub struct SynthesisFile {
     pub epsilon: f64,
     /// Iteration limit of Algorithm 1.
     pub max_iterations: usize,
-    /// Vertex limit of explicit polytopes.
+    /// Vertex (and facet) limit of explicit polytopes made from the tube.
     pub max_vertices: usize,
+    /// Generator limit of the zonotopes (iterates of Algorithm 1 and the tube).
+    pub max_generators: usize,
+    /// Wall-clock limit of the synthesis, s.
+    pub time_limit_s: f64,
 }
 
 impl Default for SynthesisFile {
@@ -107,6 +111,8 @@ impl Default for SynthesisFile {
             epsilon: 1e-3,
             max_iterations: 1000,
             max_vertices: 200_000,
+            max_generators: 200_000,
+            time_limit_s: 120.0,
         }
     }
 }
@@ -312,10 +318,20 @@ impl VehicleFile {
                 format!("synthesis.epsilon: must lie in (0, 1), is {}", s.epsilon),
             );
         }
-        if s.max_iterations == 0 || s.max_vertices == 0 {
+        if s.max_iterations == 0 || s.max_vertices == 0 || s.max_generators == 0 {
             return bad(
                 vec!["synthesis"],
-                "synthesis: max_iterations and max_vertices must be at least 1".into(),
+                "synthesis: max_iterations, max_vertices and max_generators must be at least 1"
+                    .into(),
+            );
+        }
+        if !(s.time_limit_s.is_finite() && s.time_limit_s > 0.0) {
+            return bad(
+                vec!["synthesis", "time_limit_s"],
+                format!(
+                    "synthesis.time_limit_s: must be positive, is {}",
+                    s.time_limit_s
+                ),
             );
         }
         Ok(())

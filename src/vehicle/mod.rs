@@ -8,6 +8,7 @@
 //! split and only g couples the blocks.
 
 mod bounds;
+mod design;
 mod discretise;
 mod envelope;
 mod error;
@@ -17,6 +18,7 @@ mod params;
 mod riccati;
 
 pub use bounds::{nonlinearity_bounds, NonlinearityBounds, ROUNDING_MARGIN};
+pub use design::{Block, TubeDesign};
 pub use discretise::{discretise, expm, Discrete};
 pub use envelope::Envelope;
 pub use error::VehicleError;
