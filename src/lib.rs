@@ -12,4 +12,5 @@
 pub mod cli;
 pub mod io;
 pub mod polytope;
+pub mod tube;
 pub mod vehicle;
