@@ -264,10 +264,3 @@ fn bad_input_gives_one_line_and_no_output() {
         0
     );
 }
-
-#[test]
-fn default_run_prints_the_demonstration() {
-    let (ok, out, err) = run(&[]);
-    assert!(ok, "{err}");
-    assert!(out.contains("(Ξ ⊖ Ω) ⊕ Ω ⊆ Ξ: true"), "{out}");
-}

@@ -9,4 +9,4 @@
 
 pub mod schema;
 
-pub use schema::{FileFormat, PolytopeFile, SchemaError};
+pub use schema::{FileFormat, PolytopeFile, SchemaError, TubeFile};

@@ -4,10 +4,11 @@
 //! (2 for usage errors, from clap); outputs are written atomically, so a failed command never
 //! leaves a partial file.
 
-mod demo;
 mod error;
 mod model;
+mod mrpi;
 mod poly;
+mod synth;
 
 pub use error::CliError;
 
@@ -17,7 +18,7 @@ use clap::{Parser, Subcommand};
 #[derive(Debug, Parser)]
 #[command(name = "tubesynth", version, about)]
 pub struct Cli {
-    /// What to do (default: the built-in demonstration).
+    /// What to do (default: `synth` on the built-in default car, writing `sets/gao2014.tube.ron`).
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -30,13 +31,29 @@ pub enum Command {
     Poly(poly::PolyCommand),
     /// The derived model quantities of a vehicle file (or of the built-in default car).
     Model(model::ModelArgs),
+    /// Synthesise the certified tube and tightened sets of a vehicle file (default: built-in).
+    Synth(synth::SynthArgs),
+    /// The linear ε-mRPI set of e⁺ = A e + w, w ∈ W (Raković et al. 2005).
+    Mrpi(mrpi::MrpiArgs),
+    /// Re-check a tube set file's certificate and tightened sets from its data alone.
+    Verify(synth::VerifyArgs),
 }
 
 /// Run a parsed command line, writing human output to `out`.
 pub fn run(cli: Cli, out: &mut dyn std::io::Write) -> Result<(), CliError> {
     match cli.command {
-        None => demo::run(out),
+        None => synth::run(
+            synth::SynthArgs {
+                vehicle: None,
+                output: None,
+            },
+            out,
+        )
+        .map(|_| ()),
         Some(Command::Poly(cmd)) => poly::run(cmd, out),
         Some(Command::Model(args)) => model::run(args, out),
+        Some(Command::Synth(args)) => synth::run(args, out).map(|_| ()),
+        Some(Command::Verify(args)) => synth::run_verify(args, out),
+        Some(Command::Mrpi(args)) => mrpi::run(args, out),
     }
 }

@@ -76,7 +76,7 @@ fn show(p: &Path) -> String {
     p.display().to_string()
 }
 
-fn load(path: &Path) -> Result<SetFile, CliError> {
+pub(super) fn load(path: &Path) -> Result<SetFile, CliError> {
     read_set(path).map_err(|source| CliError::read(show(path), source))
 }
 
@@ -90,7 +90,7 @@ fn as_polytope(path: &Path, s: &SetFile, limits: &ZonotopeLimits) -> Result<Poly
     Ok(p)
 }
 
-fn check_output(path: &Path) -> Result<(), CliError> {
+pub(super) fn check_output(path: &Path) -> Result<(), CliError> {
     FileFormat::from_path(path)
         .map(|_| ())
         .map_err(|e| CliError::write(show(path), e.into()))
@@ -111,7 +111,7 @@ fn same_dim(a: &Path, da: usize, b: &Path, db: usize) -> Result<(), CliError> {
     }
 }
 
-fn save(path: &Path, p: &Polytope, z: Option<&Zonotope>) -> Result<(), CliError> {
+pub(super) fn save(path: &Path, p: &Polytope, z: Option<&Zonotope>) -> Result<(), CliError> {
     write_set(path, p, z).map_err(|source| CliError::write(show(path), source))
 }
 
@@ -210,7 +210,7 @@ fn run_binary(name: &str, args: &BinaryArgs) -> Result<(), CliError> {
     save(output, &r, None)
 }
 
-fn read_matrix(path: &Path, cols: usize) -> Result<DMatrix<f64>, CliError> {
+pub(super) fn read_matrix(path: &Path, cols: usize) -> Result<DMatrix<f64>, CliError> {
     let bad = |problem: String| CliError::Usage(format!("{}: {problem}", show(path)));
     let text = std::fs::read_to_string(path).map_err(|e| bad(format!("cannot read: {e}")))?;
     let rows: Vec<Vec<f64>> = serde_json::from_str(&text)

@@ -1,10 +1,12 @@
-//! Reading and writing polytope files (schema in `tubesynth_runtime::schema`).
+//! Reading and writing polytope and tube set files (schemas in `tubesynth_runtime::schema`).
 
 mod atomic;
 mod polytope_io;
+mod tube_io;
 
 pub use atomic::write_atomic;
 pub use polytope_io::{read_set, set_to_file, write_set, SetFile};
+pub use tube_io::{to_tube_file, verify, Verification, MATRIX_AGREEMENT};
 
 /// Error types of set-file reading and writing.
 pub mod polytope_io_errors {
