@@ -1,0 +1,155 @@
+//! `tubesynth` (default job), `synth` and `verify` end to end, and the committed set files.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("tubesynth-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn run_in(dir: &Path, args: &[&str]) -> (Option<i32>, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_tubesynth"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+fn repo(p: &str) -> String {
+    format!("{}/{p}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn default_job_writes_and_verifies_the_default_set() {
+    let d = temp_dir("default");
+    let (code, out, err) = run_in(&d, &[]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        out.contains("certificate: A_K Z ⊕ W_d ⊕ B(Z) ⊆ Z holds"),
+        "{out}"
+    );
+    assert!(
+        out.contains("wrote sets/gao2014.tube.ron and sets/gao2014.tube.json"),
+        "{out}"
+    );
+    for f in ["sets/gao2014.tube.ron", "sets/gao2014.tube.json"] {
+        let (code, out, err) = run_in(&d, &["verify", f]);
+        assert_eq!(code, Some(0), "{err}");
+        assert!(out.contains("certificate holds"), "{out}");
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn committed_sets_still_verify_and_match_a_fresh_synthesis() {
+    let d = temp_dir("committed");
+    for f in ["sets/gao2014.tube.ron", "sets/gao2014.tube.json"] {
+        let (code, out, err) = run_in(&d, &["verify", &repo(f)]);
+        assert_eq!(code, Some(0), "{f}: {err}");
+        assert!(out.contains("certificate holds"), "{out}");
+    }
+    let (code, _, err) = run_in(
+        &d,
+        &[
+            "synth",
+            &repo("examples/vehicles/gao2014.ron"),
+            "-o",
+            "fresh.tube.ron",
+        ],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    let load = |p: &Path| tubesynth_runtime::TubeFile::load(p).unwrap();
+    let (fresh, committed) = (
+        load(&d.join("fresh.tube.ron")),
+        load(Path::new(&repo("sets/gao2014.tube.ron"))),
+    );
+    // the same synthesis (to rounding, which may differ between CPUs' FMA use):
+    // regenerate with `cargo run --release`
+    let stale = "sets/ is stale: run `cargo run --release`";
+    let close = |a: &[f64], b: &[f64]| {
+        a.len() == b.len()
+            && a.iter()
+                .zip(b)
+                .all(|(x, y)| (x - y).abs() <= 1e-9 * x.abs().max(y.abs()).max(1e-3))
+    };
+    assert!(close(&fresh.tube.radii, &committed.tube.radii), "{stale}");
+    assert!(close(&fresh.tube.r_bar, &committed.tube.r_bar), "{stale}");
+    for (a, b) in fresh.tube.blocks.iter().zip(&committed.tube.blocks) {
+        assert_eq!(
+            (a.s, a.zonotope.generators[0].len()),
+            (b.s, b.zonotope.generators[0].len()),
+            "{stale}"
+        );
+    }
+    let offsets = |t: &tubesynth_runtime::TubeFile| -> Vec<f64> {
+        let r = &t.tightened;
+        r.state_rows
+            .iter()
+            .map(|x| x.b_tight)
+            .chain(r.input_lo.clone())
+            .chain(r.input_hi.clone())
+            .collect()
+    };
+    assert!(close(&offsets(&fresh), &offsets(&committed)), "{stale}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn verify_refuses_a_tampered_file_with_one_line_and_exit_1() {
+    let d = temp_dir("tamper");
+    let text = std::fs::read_to_string(repo("sets/gao2014.tube.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["tube"]["blocks"][0]["alpha"] = serde_json::json!(1e-9);
+    std::fs::write(d.join("bad.tube.json"), v.to_string()).unwrap();
+    let (code, _, err) = run_in(&d, &["verify", "bad.tube.json"]);
+    assert_eq!(code, Some(1));
+    assert!(
+        err.contains("bad.tube.json") && err.contains("certificate check failed"),
+        "{err}"
+    );
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    v["version"] = serde_json::json!(2);
+    std::fs::write(d.join("v2.tube.json"), v.to_string()).unwrap();
+    let (code, _, err) = run_in(&d, &["verify", "v2.tube.json"]);
+    assert_eq!(code, Some(1));
+    assert!(err.contains("version"), "{err}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn synth_failures_leave_no_output() {
+    let d = temp_dir("fail");
+    let text = std::fs::read_to_string(repo("examples/vehicles/gao2014.ron")).unwrap();
+    let cases = [
+        (
+            "paper.ron",
+            text.replace("bounding: Componentwise", "bounding: Paper"),
+            "small-gain margin",
+        ),
+        (
+            "perstep.ron",
+            text.replace("disturbance: Rate", "disturbance: PerStep"),
+            "tightened sets are empty",
+        ),
+        ("nan.ron", text.replace("mu: 0.5", "mu: NaN"), "mu"),
+    ];
+    for (file, body, needle) in cases {
+        std::fs::write(d.join(file), body).unwrap();
+        let (code, _, err) = run_in(&d, &["synth", file, "-o", "out.tube.ron"]);
+        assert_eq!(code, Some(1), "{file}");
+        assert!(err.contains(file) && err.contains(needle), "{file}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(!d.join("out.tube.ron").exists() && !d.join("out.tube.json").exists());
+    }
+    let (code, _, err) = run_in(&d, &["synth", "-o", "out.txt"]);
+    assert_eq!(code, Some(1));
+    assert!(err.contains(".ron or .json"), "{err}");
+    std::fs::remove_dir_all(&d).ok();
+}
