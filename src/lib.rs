@@ -4,8 +4,9 @@
 //! tube-based robust nonlinear MPC of ground vehicles, after Gao, Gray, Tseng & Borrelli (2014).
 //! See `SPEC.md` of the project and `docs/`.
 //!
-//! This release contains the polytope and zonotope algebra ([`polytope`]) that the tube engine
-//! is built on, its file format ([`io`]) and the `tubesynth poly` command line ([`cli`]).
+//! Modules: the polytope and zonotope algebra ([`polytope`]), the vehicle model and its control
+//! design ([`vehicle`]), the tube engine ([`tube`]), set-file input and output ([`io`]) and the
+//! `tubesynth` command line ([`cli`]).
 
 #![warn(missing_docs)]
 

@@ -1,9 +1,9 @@
 //! # tubesynth-runtime
 //!
 //! The runtime side of tubesynth: the on-disk schemas that other controllers read, loaded and
-//! validated without the synthesis crate. This release holds the polytope file schema
-//! ([`schema::PolytopeFile`]), which the tube set files of later releases embed for the tube Z
-//! and the tightened sets.
+//! validated without the synthesis crate: polytope files ([`schema::PolytopeFile`]) and tube
+//! set files ([`schema::TubeFile`]: the certified tube Z, the tightened sets, K and the model;
+//! field reference in `docs/set-file.md`).
 
 #![warn(missing_docs)]
 
