@@ -47,7 +47,7 @@ fn bench(c: &mut Criterion) {
     c.bench_function("certificate_check_default_car", |b| {
         b.iter(|| black_box(check(&s.design, &s.tube).unwrap().radius_slack))
     });
-    let tf = to_tube_file(&s, &f, "bench");
+    let tf = to_tube_file(&s, &f, 1.0);
     c.bench_function("verify_set_file_default_car", |b| {
         b.iter(|| black_box(verify(&tf).unwrap().matrix_difference))
     });

@@ -61,13 +61,13 @@ fn committed_sets_still_verify_and_match_a_fresh_synthesis() {
             "synth",
             &repo("examples/vehicles/gao2014.ron"),
             "-o",
-            "fresh.tube.ron",
+            "fresh",
         ],
     );
     assert_eq!(code, Some(0), "{err}");
     let load = |p: &Path| tubesynth_runtime::TubeFile::load(p).unwrap();
     let (fresh, committed) = (
-        load(&d.join("fresh.tube.ron")),
+        load(&d.join("fresh/gao2014.tube.ron")),
         load(Path::new(&repo("sets/gao2014.tube.ron"))),
     );
     // the same synthesis (to rounding, which may differ between CPUs' FMA use):
@@ -79,24 +79,23 @@ fn committed_sets_still_verify_and_match_a_fresh_synthesis() {
                 .zip(b)
                 .all(|(x, y)| (x - y).abs() <= 1e-9 * x.abs().max(y.abs()).max(1e-3))
     };
-    assert!(close(&fresh.tube.radii, &committed.tube.radii), "{stale}");
+    assert!(
+        close(&fresh.tube.box_radius, &committed.tube.box_radius),
+        "{stale}"
+    );
     assert!(close(&fresh.tube.r_bar, &committed.tube.r_bar), "{stale}");
     for (a, b) in fresh.tube.blocks.iter().zip(&committed.tube.blocks) {
         assert_eq!(
-            (a.s, a.zonotope.generators[0].len()),
-            (b.s, b.zonotope.generators[0].len()),
+            (a.s, a.generators[0].len()),
+            (b.s, b.generators[0].len()),
             "{stale}"
         );
     }
     let offsets = |t: &tubesynth_runtime::TubeFile| -> Vec<f64> {
         let r = &t.tightened;
-        r.state_rows
-            .iter()
-            .map(|x| x.b_tight)
-            .chain(r.input_lo.clone())
-            .chain(r.input_hi.clone())
-            .collect()
+        r.state.b.iter().chain(&r.input.b).copied().collect()
     };
+
     assert!(close(&offsets(&fresh), &offsets(&committed)), "{stale}");
     std::fs::remove_dir_all(&d).ok();
 }
@@ -107,11 +106,17 @@ fn verify_refuses_a_tampered_file_with_one_line_and_exit_1() {
     let text = std::fs::read_to_string(repo("sets/gao2014.tube.json")).unwrap();
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
     v["tube"]["blocks"][0]["alpha"] = serde_json::json!(1e-9);
+    std::fs::write(d.join("alpha.tube.json"), v.to_string()).unwrap();
+    let (code, _, err) = run_in(&d, &["verify", "alpha.tube.json"]);
+    assert_eq!(code, Some(1), "{err}");
+    // a hand-edited gain
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["gain"]["k"][1][3] = serde_json::json!(-7.0);
     std::fs::write(d.join("bad.tube.json"), v.to_string()).unwrap();
     let (code, _, err) = run_in(&d, &["verify", "bad.tube.json"]);
     assert_eq!(code, Some(1));
     assert!(
-        err.contains("bad.tube.json") && err.contains("certificate check failed"),
+        err.contains("bad.tube.json") && err.contains("gain.k differs"),
         "{err}"
     );
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
@@ -142,14 +147,15 @@ fn synth_failures_leave_no_output() {
     ];
     for (file, body, needle) in cases {
         std::fs::write(d.join(file), body).unwrap();
-        let (code, _, err) = run_in(&d, &["synth", file, "-o", "out.tube.ron"]);
+        let (code, _, err) = run_in(&d, &["synth", file, "-o", "out"]);
         assert_eq!(code, Some(1), "{file}");
         assert!(err.contains(file) && err.contains(needle), "{file}: {err}");
         assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-        assert!(!d.join("out.tube.ron").exists() && !d.join("out.tube.json").exists());
+        assert!(!d.join("out").exists(), "{file} left output behind");
     }
-    let (code, _, err) = run_in(&d, &["synth", "-o", "out.txt"]);
+    // --mode overrides the file's bounding and is recorded in the set file
+    let (code, _, err) = run_in(&d, &["synth", "--mode", "paper", "-o", "out"]);
     assert_eq!(code, Some(1));
-    assert!(err.contains(".ron or .json"), "{err}");
+    assert!(err.contains("paper bounding (18) cannot converge"), "{err}");
     std::fs::remove_dir_all(&d).ok();
 }

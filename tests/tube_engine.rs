@@ -302,7 +302,7 @@ fn a_linear_tube_without_the_lipschitz_box_is_not_invariant() {
 fn set_file_round_trip_verifies_in_both_formats() {
     let f = default_file();
     let s = synthesize(&f).unwrap();
-    let tf = to_tube_file(&s, &f, "test");
+    let tf = to_tube_file(&s, &f, 1.0);
     for fmt in [
         tubesynth_runtime::FileFormat::Ron,
         tubesynth_runtime::FileFormat::Json,
@@ -319,7 +319,7 @@ fn set_file_round_trip_verifies_in_both_formats() {
 fn tampered(edit: impl Fn(&mut tubesynth_runtime::TubeFile)) -> String {
     let f = default_file();
     let s = synthesize(&f).unwrap();
-    let mut tf = to_tube_file(&s, &f, "test");
+    let mut tf = to_tube_file(&s, &f, 1.0);
     edit(&mut tf);
     match verify(&tf) {
         Ok(_) => panic!("a tampered file verified"),
@@ -331,22 +331,39 @@ fn tampered(edit: impl Fn(&mut tubesynth_runtime::TubeFile)) -> String {
 fn verify_rejects_tampered_files() {
     let e = tampered(|t| t.tube.blocks[0].alpha *= 0.5);
     assert!(e.contains("A_K^s W̃ ⊆ α W̃"), "{e}");
-    let e = tampered(|t| t.tube.blocks[1].zonotope.generators[0][3] *= 0.9);
+    let e = tampered(|t| t.tube.blocks[1].generators[0][3] *= 0.9);
     assert!(e.contains("stored Z"), "{e}");
+    // every generator shrunk by 5 %
+    let e = tampered(|t| {
+        for b in &mut t.tube.blocks {
+            for row in &mut b.generators {
+                row.iter_mut().for_each(|x| *x *= 0.95);
+            }
+        }
+    });
+    assert!(e.contains("stored Z"), "{e}");
+    let e = tampered(|t| t.tube.h.b.iter_mut().for_each(|x| *x *= 0.95));
+    assert!(e.contains("tube.h row"), "{e}");
+    let e = tampered(|t| t.gain.k[1][3] *= 1.01);
+    assert!(e.contains("gain.k"), "{e}");
     let e = tampered(|t| t.tube.r_bar[0] *= 0.9);
     assert!(e.contains("W̃") || e.contains("half-width"), "{e}");
-    let e = tampered(|t| t.nonlinearity.jbar[0][2] *= 0.5);
+    let e = tampered(|t| t.bound.jbar[0][2] *= 0.5);
     assert!(e.contains("jbar[0][2]"), "{e}");
     let e = tampered(|t| t.model.mu = 0.6);
-    assert!(e.contains("differs from the one recomputed"), "{e}");
-    let e = tampered(|t| t.tightened.input_hi[1] += 0.01);
+    assert!(e.contains("model.mu"), "{e}");
+    let e = tampered(|t| t.vehicle.vehicle.mu = 0.6);
+    assert!(e.contains("differs from the value recomputed"), "{e}");
+    let e = tampered(|t| t.tightened.input.b[2] += 0.01);
     assert!(e.contains("beta_yf") && e.contains("looser"), "{e}");
-    let e = tampered(|t| t.tightened.state_rows[0].b_tight += 0.01);
+    let e = tampered(|t| t.tightened.state.b[0] += 0.01);
     assert!(e.contains("looser"), "{e}");
     let e = tampered(|t| t.tube.blocks[0].w_tilde[0][0] *= 0.5);
     assert!(e.contains("W̃"), "{e}");
-    let e = tampered(|t| t.tube.outer.b[0] *= 0.5);
-    assert!(e.contains("outer"), "{e}");
+    let e = tampered(|t| t.tube.y_z *= 0.9);
+    assert!(e.contains("y_z"), "{e}");
+    let e = tampered(|t| t.constraints.state.b[0] += 1.0);
+    assert!(e.contains("constraints"), "{e}");
 }
 
 #[test]
@@ -408,4 +425,31 @@ fn a_tube_with_a_shrunken_block_fails_the_certificate() {
     b.z = Zonotope::new(b.z.center().clone(), b.z.generators() * 0.99).unwrap();
     let e = check(&s.design, &t).unwrap_err().to_string();
     assert!(e.contains("stored Z"), "{e}");
+}
+
+#[test]
+fn disturbance_margin_matches_the_linear_scaling_of_the_tube() {
+    // Z(κ) = κ Z(1) exactly (α_s does not depend on the scale of W̃, r* is linear in w), so the
+    // margin is the smallest ratio of a constraint's half-width to the tube's need in it
+    let s = default_synthesis();
+    let t = &s.tightened;
+    let mut closed_form = f64::INFINITY;
+    for j in 0..3 {
+        let half = (t.input_hi[j] - t.input_lo[j]) / 2.0 + t.input_support[j];
+        if t.input_support[j] > 0.0 {
+            closed_form = closed_form.min(half / t.input_support[j]);
+        }
+    }
+    for r in &t.state_rows {
+        let opposite = t.state_rows.iter().find(|q| q.a == r.a.map(|x| -x));
+        if let Some(q) = opposite {
+            closed_form = closed_form.min((r.b + q.b) / (r.tube_support + q.tube_support));
+        }
+    }
+    let kappa = tubesynth::tube::disturbance_margin(&default_file(), &mut |_| {}).unwrap();
+    assert!(kappa > 1.0);
+    assert!(
+        kappa <= closed_form * (1.0 + 1e-6) && kappa >= closed_form * (1.0 - 2e-3),
+        "bisection {kappa} vs closed form {closed_form}"
+    );
 }

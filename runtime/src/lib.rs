@@ -7,6 +7,7 @@
 
 #![warn(missing_docs)]
 
+pub mod model;
 pub mod schema;
 
 pub use schema::{FileFormat, PolytopeFile, SchemaError, TubeFile};

@@ -35,7 +35,7 @@ fn shipped_set_loads_in_both_formats_and_agrees() {
         "RON and JSON differ at {:?}",
         &diffs[..diffs.len().min(5)]
     );
-    assert_eq!(a.state_names[4], "e_y");
+    assert_eq!(a.model.state_names[4], "e_y");
     assert!(a.tube.y_z > 0.0 && a.tube.s_z > 0.0);
 }
 
@@ -48,17 +48,15 @@ fn bad_files_are_refused_naming_the_field() {
     v["format"] = "tubesynth-polytope".into();
     assert!(refused(v).starts_with("format:"));
     let mut v = json();
-    v["matrices"]["k"].as_array_mut().unwrap().pop();
+    v["gain"]["k"].as_array_mut().unwrap().pop();
     let e = refused(v);
-    assert!(e.starts_with("matrices.k") && e.contains("rows"), "{e}");
+    assert!(e.starts_with("gain.k") && e.contains("rows"), "{e}");
     let mut v = json();
-    v["matrices"]["ad"][2]
-        .as_array_mut()
-        .unwrap()
-        .push(1.0.into());
-    assert!(refused(v).starts_with("matrices.ad[2]"));
+    v["model"]["ad"][2].as_array_mut().unwrap().push(1.0.into());
+    assert!(refused(v).starts_with("model.ad[2]"));
+    // β_yf ≥ 0.9 against β_yf ≤ 0.34: empty
     let mut v = json();
-    v["tightened"]["input_lo"][1] = 0.9.into();
+    v["tightened"]["input"]["b"][3] = (-0.9).into();
     let e = refused(v);
     assert!(e.contains("beta_yf") && e.contains("empty"), "{e}");
     let mut v = json();
@@ -70,6 +68,9 @@ fn bad_files_are_refused_naming_the_field() {
     let mut v = json();
     v["tube"]["blocks"][1]["alpha"] = 1.0.into();
     assert!(refused(v).contains("alpha"));
+    let mut v = json();
+    v["bound"]["mode"] = "exact".into();
+    assert!(refused(v).starts_with("bound.mode"));
     // JSON has no NaN: a string in a number's place is a parse error naming line and column
     let mut v = json();
     v["tube"]["s_z"] = "NaN".into();

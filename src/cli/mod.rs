@@ -45,7 +45,8 @@ pub fn run(cli: Cli, out: &mut dyn std::io::Write) -> Result<(), CliError> {
         None => synth::run(
             synth::SynthArgs {
                 vehicle: None,
-                output: None,
+                output: "sets".into(),
+                mode: None,
             },
             out,
         )

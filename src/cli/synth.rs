@@ -2,8 +2,9 @@
 
 use super::CliError;
 use crate::io::{to_tube_file, verify, write_atomic};
-use crate::tube::{synthesize, IterationStatus, Synthesis};
-use crate::vehicle::{VehicleFile, DEFAULT_VEHICLE, INPUT_NAMES, STATE_NAMES};
+use crate::tube::{disturbance_margin, synthesize, IterationStatus, Synthesis, TubeError};
+use crate::vehicle::{Bounding, VehicleFile, DEFAULT_VEHICLE, INPUT_NAMES, STATE_NAMES};
+use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use tubesynth_runtime::schema::{FileFormat, TubeFile};
 
@@ -12,10 +13,21 @@ use tubesynth_runtime::schema::{FileFormat, TubeFile};
 pub struct SynthArgs {
     /// Vehicle file (RON); the built-in default car when omitted.
     pub vehicle: Option<PathBuf>,
-    /// Output set file (`.tube.ron` or `.tube.json`; the other format is written next to
-    /// it). Default: `sets/<name>.tube.ron`.
-    #[arg(short, long)]
-    pub output: Option<PathBuf>,
+    /// Output directory: writes `DIR/<name>.tube.ron` and `DIR/<name>.tube.json`.
+    #[arg(short, long, default_value = "sets")]
+    pub output: PathBuf,
+    /// Bounding mode (default: the vehicle file's `bounding`).
+    #[arg(long, value_enum)]
+    pub mode: Option<ModeArg>,
+}
+
+/// `--mode`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModeArg {
+    /// The componentwise Jacobian bound J̄.
+    Componentwise,
+    /// The paper's single Lipschitz constant (18).
+    Paper,
 }
 
 /// Arguments of `tubesynth verify`.
@@ -45,21 +57,11 @@ pub fn load_vehicle(path: Option<&Path>) -> Result<(String, VehicleFile), CliErr
 }
 
 /// The two paths (RON, JSON) a set file is written to.
-pub fn output_paths(output: Option<&Path>, name: &str) -> Result<(PathBuf, PathBuf), CliError> {
-    let main = output.map_or_else(
-        || PathBuf::from(format!("sets/{name}.tube.ron")),
-        Path::to_path_buf,
-    );
-    let s = main.to_string_lossy().to_string();
-    let (stem, _) = s
-        .strip_suffix(".ron")
-        .map(|x| (x, "ron"))
-        .or_else(|| s.strip_suffix(".json").map(|x| (x, "json")))
-        .ok_or_else(|| CliError::Usage(format!("{s}: the output must end in .ron or .json")))?;
-    Ok((
-        PathBuf::from(format!("{stem}.ron")),
-        PathBuf::from(format!("{stem}.json")),
-    ))
+pub fn output_paths(dir: &Path, name: &str) -> (PathBuf, PathBuf) {
+    (
+        dir.join(format!("{name}.tube.ron")),
+        dir.join(format!("{name}.tube.json")),
+    )
 }
 
 fn list(xs: impl Iterator<Item = f64>) -> String {
@@ -114,10 +116,19 @@ pub fn summary(s: &Synthesis, out: &mut dyn std::io::Write) -> std::io::Result<(
     }
     writeln!(out, "tightened inputs Ū = U ⊖ K Z:")?;
     for (j, name) in INPUT_NAMES.iter().enumerate() {
+        let (lo, hi) = (
+            t.input_lo[j] - t.input_support[j],
+            t.input_hi[j] + t.input_support[j],
+        );
+        let share = 2.0 * t.input_support[j] / (hi - lo).max(f64::MIN_POSITIVE);
         writeln!(
             out,
-            "  {:<8} K·Z needs ±{:.4}, leaves [{:.4}, {:.4}]",
-            name, t.input_support[j], t.input_lo[j], t.input_hi[j]
+            "  {:<8} K·Z needs ±{:.4} ({:>4.1} % of the range), leaves [{:.4}, {:.4}]",
+            name,
+            t.input_support[j],
+            100.0 * share,
+            t.input_lo[j],
+            t.input_hi[j]
         )?;
     }
     writeln!(
@@ -130,26 +141,52 @@ pub fn summary(s: &Synthesis, out: &mut dyn std::io::Write) -> std::io::Result<(
 
 /// Run `synth`; returns the RON path written.
 pub fn run(args: SynthArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, CliError> {
-    let (label, f) = load_vehicle(args.vehicle.as_deref())?;
-    let (ron_path, json_path) = output_paths(args.output.as_deref(), &f.name)?;
+    let (label, mut f) = load_vehicle(args.vehicle.as_deref())?;
+    match args.mode {
+        Some(ModeArg::Componentwise) => f.bounding = Bounding::Componentwise,
+        Some(ModeArg::Paper) => f.bounding = Bounding::Paper,
+        None => {}
+    }
+    let (ron_path, json_path) = output_paths(&args.output, &f.name);
     writeln!(out, "vehicle {} ({label})", f.name)?;
-    let s = synthesize(&f).map_err(|e| CliError::Vehicle {
+    let fail = |e: TubeError| CliError::Vehicle {
         path: label.clone(),
         message: e.to_string(),
-    })?;
+    };
+    let bar = ProgressBar::new_spinner().with_message("synthesising the tube");
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {msg} [{elapsed}]")
+            .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+    );
+    bar.enable_steady_tick(std::time::Duration::from_millis(100));
+    let synthesis = synthesize(&f);
+    let margin = match &synthesis {
+        Ok(_) => {
+            bar.set_message("disturbance margin: bisection on κ·W");
+            disturbance_margin(&f, &mut |step| {
+                bar.set_message(format!("disturbance margin: trial {step}"))
+            })
+        }
+        Err(_) => Ok(0.0),
+    };
+    bar.finish_and_clear();
+    let s = synthesis.map_err(fail)?;
+    let margin = margin.map_err(fail)?;
     summary(&s, out)?;
-    let tf = to_tube_file(&s, &f, &label);
+    writeln!(
+        out,
+        "disturbance margin κ = {margin:.3}: κ·W_d still gives a certified tube with non-empty tightened sets"
+    )?;
+    let tf = to_tube_file(&s, &f, margin);
     // the file is written only after an independent re-check of what it will contain
     verify(&tf).map_err(|e| CliError::Vehicle {
         path: label.clone(),
         message: format!("the set file failed its own verification: {e}"),
     })?;
+    std::fs::create_dir_all(&args.output)
+        .map_err(|e| CliError::Usage(format!("{}: cannot create: {e}", args.output.display())))?;
     for (path, fmt) in [(&ron_path, FileFormat::Ron), (&json_path, FileFormat::Json)] {
         let text = tf.render(fmt).map_err(|e| CliError::Usage(e.to_string()))?;
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir)
-                .map_err(|e| CliError::Usage(format!("{}: cannot create: {e}", dir.display())))?;
-        }
         write_atomic(path, &text)
             .map_err(|e| CliError::Usage(format!("{}: cannot write: {e}", path.display())))?;
     }
@@ -175,7 +212,8 @@ pub fn run_verify(args: VerifyArgs, out: &mut dyn std::io::Write) -> Result<(), 
     writeln!(
         out,
         "{label}: certificate holds (radius slack {:.3e}, 1 − α ≥ {:.3e}, disturbance slack {:.3e}); \
-         model matrices agree to {:.1e}; tightened sets at least as tight as recomputed",
+         model, gain and W_d agree with the vehicle record to {:.1e}; tightened sets, s_Z, y_Z \
+         and the outer bound check out",
         v.certificate.radius_slack,
         v.certificate.alpha_slack,
         v.certificate.disturbance_slack,

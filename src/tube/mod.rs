@@ -11,6 +11,7 @@ mod algorithm1;
 mod certificate;
 mod certified;
 mod error;
+mod margin;
 mod mrpi;
 mod rakovic;
 mod series;
@@ -26,6 +27,7 @@ pub use certified::{
     certified_tube, check_blocks, w_tilde, BlockTube, Tube, TubeSettings, CERT_MARGIN, W_FLOOR_REL,
 };
 pub use error::TubeError;
+pub use margin::{disturbance_margin, MARGIN_REL_TOL};
 pub use mrpi::{mrpi, mrpi_polytope, Mrpi, MrpiOutcome, MrpiPolytopeOutcome, MrpiSettings};
 pub use rakovic::{
     close, containment_factor, facets_of, Closing, ClosingLimits, ClosingOutcome, ALPHA_MARGIN,

@@ -1,33 +1,25 @@
-//! The force-input bicycle model of the paper (SPEC §2–§4, §8): vehicle parameters, the
-//! continuous model and its exact split ξ̇ = Aξ + Bu + g(ξ) + G + w about the nominal speed,
-//! the zero-order-hold discretisation, and the discrete LQR gain of the tube.
-//!
-//! State ξ = (vy_p, vx_p, yaw_rate, e_psi, e_y, s) in SI units, input u = (β_xf, β_yf, β_r),
-//! the axle forces normalised by μ·Fz. The lateral block is (0, 2, 3, 4) with input 1, the
-//! longitudinal block (1, 5) with inputs 0 and 2; the linear part is block-diagonal in that
-//! split and only g couples the blocks.
+//! The vehicle side of the synthesis (SPEC §2–§8). The model itself — parameters, the split
+//! ξ̇ = Aξ + Bu + g(ξ) + G + w, the envelope, the discretisation — and the vehicle-file schema
+//! live in the runtime crate (`tubesynth_runtime::model`, `::schema`) so that a controller
+//! uses exactly the model a set file was made for; they are re-exported here. This module adds
+//! what only the synthesis needs: the DARE/LQR gain, the sound bounds of the nonlinearity over
+//! the envelope, and the [`TubeDesign`] that collects them.
 
 mod bounds;
 mod design;
-mod discretise;
-mod envelope;
-mod error;
-mod file;
-mod model;
-mod params;
 mod riccati;
 
 pub use bounds::{nonlinearity_bounds, NonlinearityBounds, ROUNDING_MARGIN};
 pub use design::{Block, TubeDesign};
-pub use discretise::{discretise, expm, Discrete};
-pub use envelope::Envelope;
-pub use error::VehicleError;
-pub use file::{
-    Bounding, Disturbance, EnvelopeFile, InputsFile, Interval, SynthesisFile, TubeGain,
-    VehicleFile, VehicleFileError, Weights, DEFAULT_VEHICLE,
-};
-pub use model::{
-    BicycleModel, Input, State, INPUT_NAMES, LAT, LAT_INPUT, LON, LON_INPUTS, STATE_NAMES,
-};
-pub use params::{VehicleParams, GRAVITY};
 pub use riccati::{lqr, solve_dare, spectral_radius, DareSolution, RESIDUAL_TOL};
+pub use tubesynth_runtime::model::{
+    discretise, expm, BicycleModel, Discrete, Envelope, Input, State, VehicleError, VehicleParams,
+    GRAVITY, INPUT_NAMES, LAT, LAT_INPUT, LON, LON_INPUTS, STATE_NAMES,
+};
+pub use tubesynth_runtime::schema::{
+    Bounding, Disturbance, EnvelopeFile, InputsFile, Interval, SynthesisFile, TubeGain,
+    VehicleFile, VehicleFileError, Weights,
+};
+
+/// The built-in default car (paper Table 1), compiled in for `cargo run --release`.
+pub const DEFAULT_VEHICLE: &str = include_str!("../../examples/vehicles/gao2014.ron");

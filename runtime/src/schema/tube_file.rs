@@ -6,7 +6,7 @@
 //! Unbounded limits (the distance `s`) are `null` in JSON and `None` in RON.
 //! The field-by-field reference is `docs/set-file.md`.
 
-use super::{FileFormat, HFile, SchemaError, ZFile};
+use super::{FileFormat, SchemaError, VehicleFile};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -19,10 +19,14 @@ pub const N_STATES: usize = 6;
 /// Inputs of the vehicle model.
 pub const N_INPUTS: usize = 3;
 
-/// The vehicle and the operating point (field names as in the vehicle file).
+/// The model a tube was built on (field names as in the vehicle file where they overlap).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelRecord {
+    /// Sampling time Ts, s.
+    pub ts: f64,
+    /// Nominal speed v̄, m/s.
+    pub v_nominal: f64,
     /// m, kg.
     pub mass: f64,
     /// I_z, kg m².
@@ -35,82 +39,159 @@ pub struct ModelRecord {
     pub cornering_stiffness: f64,
     /// Friction coefficient μ the controller assumes.
     pub mu: f64,
-    /// Nominal speed v̄, m/s.
-    pub v_nominal: f64,
-    /// Sampling time Ts, s.
-    pub ts: f64,
+    /// (vy_p, vx_p, yaw_rate, e_psi, e_y, s).
+    pub state_names: Vec<String>,
+    /// (beta_xf, beta_yf, beta_r).
+    pub input_names: Vec<String>,
+    /// Continuous A (6 × 6) of the split about v̄.
+    pub a_cont: Vec<Vec<f64>>,
+    /// Continuous B (6 × 3).
+    pub b_cont: Vec<Vec<f64>>,
+    /// Ad = e^{A Ts} (6 × 6).
+    pub ad: Vec<Vec<f64>>,
+    /// Bd = Γ B (6 × 3).
+    pub bd: Vec<Vec<f64>>,
+    /// Γ = ∫₀^{Ts} e^{Aτ} dτ (6 × 6).
+    pub gamma: Vec<Vec<f64>>,
 }
 
-/// The disturbance set W_d = G [−1, 1]^6.
+/// The ancillary gain.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GainRecord {
+    /// K (3 × 6), u = ū + K (ξ − ξ̄).
+    pub k: Vec<Vec<f64>>,
+    /// `block` (lateral and longitudinal LQR) or `full`.
+    pub structure: String,
+    /// The LQR state weight (6 × 6; block-diagonal for `block`).
+    pub q: Vec<Vec<f64>>,
+    /// The LQR input weight (3 × 3).
+    pub r: Vec<Vec<f64>>,
+}
+
+/// The disturbance W_d.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DisturbanceRecord {
-    /// `PerStep` or `Rate`.
+    /// `PerStep` or `Rate`: how the vehicle file's w_max is read.
     pub reading: String,
     /// w_max of the vehicle file.
     pub w_max: Vec<f64>,
-    /// G (6 × 6).
+    /// Lower corner of W_d's box hull.
+    pub w_lo: Vec<f64>,
+    /// Upper corner of W_d's box hull.
+    pub w_hi: Vec<f64>,
+    /// The exact W_d = G [−1, 1]^6 the engine uses: G (6 × 6; Γ diag(w_max) for `Rate`).
     pub generators: Vec<Vec<f64>>,
 }
 
-/// The envelope Ξ.
+/// The bound on the nonlinearity.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct EnvelopeRecord {
-    /// Lower state bounds (`None`: unbounded).
-    pub lo: Vec<Option<f64>>,
-    /// Upper state bounds.
-    pub hi: Vec<Option<f64>>,
-    /// α_max, rad.
-    pub alpha_max: f64,
-    /// k = p + b in the slip rows |vy_p − k ψ̇| ≤ slip_bound.
-    pub slip_gain: f64,
-    /// tan(α_max) · v_min.
-    pub slip_bound: f64,
-}
-
-/// Input bounds U and rate bounds ΔU.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct InputsRecord {
-    /// Lower bounds.
-    pub lo: Vec<f64>,
-    /// Upper bounds.
-    pub hi: Vec<f64>,
-    /// |u_k − u_{k−1}| ≤ rate (per step).
-    pub rate: Vec<f64>,
-}
-
-/// The discrete model and the gain.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MatricesRecord {
-    /// Ad (6 × 6).
-    pub ad: Vec<Vec<f64>>,
-    /// Bd (6 × 3).
-    pub bd: Vec<Vec<f64>>,
-    /// Γ (6 × 6).
-    pub gamma: Vec<Vec<f64>>,
-    /// K (3 × 6), u = ū + K (ξ − ξ̄).
-    pub k: Vec<Vec<f64>>,
-    /// A_K = Ad + Bd K (6 × 6).
-    pub ak: Vec<Vec<f64>>,
-}
-
-/// Bounds of the nonlinearity over Ξ.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct NonlinearityRecord {
+pub struct BoundRecord {
     /// `componentwise` or `paper`.
     pub mode: String,
-    /// J̄ ≥ sup |∂g/∂ξ| (6 × 6).
+    /// |Γ| J̄ (6 × 6): |Γ(g(ξ) − g(ξ̄))| ≤ |Γ| J̄ |ξ − ξ̄|.
+    pub jacobian_bound: Vec<Vec<f64>>,
+    /// J̄ ≥ sup_Ξ |∂g/∂ξ| (6 × 6).
     pub jbar: Vec<Vec<f64>>,
-    /// |Γ| J̄ (6 × 6).
-    pub jbar_d: Vec<Vec<f64>>,
-    /// L ≥ sup ‖∂g/∂ξ‖₂.
+    /// L_d, the Lipschitz constant of Γ g (the paper mode's bound).
     pub lipschitz: f64,
-    /// L_d, the Lipschitz constant of Γ g.
-    pub lipschitz_d: f64,
+}
+
+/// A set {x : a x ≤ b}, optionally with a name per row.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HRows {
+    /// Rows.
+    pub a: Vec<Vec<f64>>,
+    /// Offsets.
+    pub b: Vec<f64>,
+    /// Row names (same length as `b`, or empty).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub names: Vec<String>,
+}
+
+/// Untightened constraints.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConstraintsRecord {
+    /// Ξ: the envelope's finite box rows and the two rear-slip rows.
+    pub state: HRows,
+    /// U.
+    pub input: HRows,
+    /// ΔU lower bounds (per step).
+    pub input_rate_lo: Vec<f64>,
+    /// ΔU upper bounds (per step).
+    pub input_rate_hi: Vec<f64>,
+}
+
+/// One block Z_b of the tube.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TubeBlockRecord {
+    /// `lateral`, `longitudinal` or `full`.
+    pub name: String,
+    /// Its states (indices).
+    pub states: Vec<usize>,
+    /// Centre of the zonotope Z_b (block coordinates).
+    pub center: Vec<f64>,
+    /// Generators (rows = block states, one column per generator):
+    /// Z_b = center ⊕ generators [−1, 1]^m = (1 − α)⁻¹ ⊕_{i<s} A_K^i W̃_b.
+    pub generators: Vec<Vec<f64>>,
+    /// Terms s of the closing.
+    pub s: usize,
+    /// α with A_K^s W̃_b ⊆ α W̃_b.
+    pub alpha: f64,
+    /// Generators of W̃_b = W_d ⊕ B(r̄) (rows = block states).
+    pub w_tilde: Vec<Vec<f64>>,
+}
+
+/// The certified tube Z = Π_b Z_b.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TubeRecord {
+    /// The blocks, with their exact sets.
+    pub blocks: Vec<TubeBlockRecord>,
+    /// An H-polytope in the 6 error coordinates that contains Z (template directions with
+    /// exact support values; bounded row count). An outer bound only.
+    pub h: HRows,
+    /// Whether `h` is itself robust positively invariant (it is not claimed to be).
+    pub h_is_invariant: bool,
+    /// Box-hull half-widths of Z.
+    pub box_radius: Vec<f64>,
+    /// The radii r̄ at which the Lipschitz box is taken.
+    pub r_bar: Vec<f64>,
+    /// Half-width of Z on s, for (33).
+    pub s_z: f64,
+    /// Half-width of Z on e_y, for (33).
+    pub y_z: f64,
+}
+
+/// Tightened constraints.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TightenedRecord {
+    /// Ξ̄ = Ξ ⊖ Z (rows of `constraints.state` with tightened offsets).
+    pub state: HRows,
+    /// Ū = U ⊖ K Z.
+    pub input: HRows,
+    /// ΔU lower bounds (not tightened).
+    pub input_rate_lo: Vec<f64>,
+    /// ΔU upper bounds (not tightened).
+    pub input_rate_hi: Vec<f64>,
+}
+
+/// How the tube was certified.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CertificateRecord {
+    /// `rakovic-zonotope`: W_d ⊕ B(r̄) ⊆ W̃, A_K^s W̃ ⊆ α W̃, Z = (1−α)⁻¹ ⊕ A_K^i W̃, box(Z) ⊆ r̄.
+    pub method: String,
+    /// The smallest relative slack of those inequalities.
+    pub min_slack: f64,
+    /// Whether the writer re-checked the file's content before writing it.
+    pub checked: bool,
 }
 
 /// One iteration of Algorithm 1.
@@ -125,90 +206,29 @@ pub struct IterationEntry {
     pub generators: usize,
 }
 
-/// The small-gain analysis and the Algorithm-1 record.
+/// How the synthesis went.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct AnalysisRecord {
-    /// ρ(Σ|A_K^k Γ| J̄) (or L_d ‖Σ|A_K^k|𝟙‖₂): below 1.
-    pub small_gain_margin: f64,
+pub struct SynthesisRecord {
+    /// Iterations of Algorithm 1.
+    pub iterations: usize,
+    /// `converged` or the limit that stopped Algorithm 1.
+    pub iteration_status: String,
+    /// The small-gain margin ρ(Σ|A_K^k Γ| J̄) (paper mode: L_d ‖Σ|A_K^k| 𝟙‖₂).
+    pub small_gain: f64,
     /// Fixed point r* of the radius recursion.
     pub r_star: Vec<f64>,
     /// Radii of the linear tube (no nonlinear term).
     pub linear_radii: Vec<f64>,
-    /// `converged` or the limit that stopped Algorithm 1.
-    pub iteration_status: String,
-    /// Ω₁, Ω₂, … of Algorithm 1.
-    pub iterations: Vec<IterationEntry>,
-}
-
-/// One block Z_b of the tube with its Raković closing data.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TubeBlockRecord {
-    /// `lateral`, `longitudinal` or `full`.
-    pub name: String,
-    /// Its states (indices).
-    pub states: Vec<usize>,
-    /// Z_b = (1 − α)⁻¹ ⊕_{i<s} A_K^i W̃_b, in the block's coordinates.
-    pub zonotope: ZFile,
-    /// Terms s.
-    pub s: usize,
-    /// α with A_K^s W̃ ⊆ α W̃.
-    pub alpha: f64,
-    /// Generators of W̃_b = W_d ⊕ B(r̄) (rows = block states).
-    pub w_tilde: Vec<Vec<f64>>,
-}
-
-/// The certified tube Z = Π_b Z_b.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TubeRecord {
-    /// Radii r̄ at which the Lipschitz box is taken.
-    pub r_bar: Vec<f64>,
-    /// Box-hull half-widths of Z.
-    pub radii: Vec<f64>,
-    /// Half-width of Z on s, for (33).
-    pub s_z: f64,
-    /// Half-width of Z on e_y, for (33).
-    pub y_z: f64,
-    /// The blocks.
-    pub blocks: Vec<TubeBlockRecord>,
-    /// An H-polytope that contains Z (bounded size, 6-D).
-    pub outer: HFile,
-    /// Smallest relative slack of the certificate.
-    pub certificate_slack: f64,
-}
-
-/// One row aᵀξ ≤ b of Ξ and its tightened offset.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RowRecord {
-    /// E.g. `e_y ≤`, `rear slip ≥`.
-    pub name: String,
-    /// a.
-    pub a: Vec<f64>,
-    /// b of Ξ.
-    pub b: f64,
-    /// b̄ of Ξ̄ = Ξ ⊖ Z.
-    pub b_tight: f64,
-}
-
-/// Ξ̄, Ū, ΔU.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TightenedRecord {
-    /// Ξ̄ as rows (box rows, then the slip rows).
-    pub state_rows: Vec<RowRecord>,
-    /// The box part of Ξ̄, lower bounds.
-    pub state_lo: Vec<Option<f64>>,
-    /// The box part of Ξ̄, upper bounds.
-    pub state_hi: Vec<Option<f64>>,
-    /// Ū lower bounds.
-    pub input_lo: Vec<f64>,
-    /// Ū upper bounds.
-    pub input_hi: Vec<f64>,
-    /// ΔU (not tightened).
-    pub input_rate: Vec<f64>,
+    /// Largest κ (by bisection) for which κ·W_d still gives a certified tube with non-empty
+    /// tightened sets.
+    pub disturbance_margin: f64,
+    /// Wall-clock time of the synthesis, s.
+    pub seconds: f64,
+    /// The tubesynth version that wrote the file.
+    pub tool_version: String,
+    /// Ω₁, Ω₂, … of Algorithm 1 (for plots).
+    pub record: Vec<IterationEntry>,
 }
 
 /// A tube set file.
@@ -219,32 +239,26 @@ pub struct TubeFile {
     pub format: String,
     /// [`TUBE_VERSION`].
     pub version: u32,
-    /// The vehicle file's name.
-    pub name: String,
-    /// The vehicle file it came from.
-    pub source: String,
-    /// State names.
-    pub state_names: Vec<String>,
-    /// Input names.
-    pub input_names: Vec<String>,
-    /// The vehicle.
+    /// The full vehicle file it was made from.
+    pub vehicle: VehicleFile,
+    /// The model.
     pub model: ModelRecord,
+    /// K and its weights.
+    pub gain: GainRecord,
     /// W_d.
     pub disturbance: DisturbanceRecord,
-    /// Ξ.
-    pub envelope: EnvelopeRecord,
-    /// U and ΔU.
-    pub inputs: InputsRecord,
-    /// Ad, Bd, Γ, K, A_K.
-    pub matrices: MatricesRecord,
-    /// J̄, L.
-    pub nonlinearity: NonlinearityRecord,
-    /// Small gain and Algorithm 1.
-    pub analysis: AnalysisRecord,
+    /// J̄, |Γ|J̄, L_d.
+    pub bound: BoundRecord,
+    /// Ξ, U, ΔU.
+    pub constraints: ConstraintsRecord,
     /// Z.
     pub tube: TubeRecord,
     /// Ξ̄, Ū, ΔU.
     pub tightened: TightenedRecord,
+    /// The certificate.
+    pub certificate: CertificateRecord,
+    /// The synthesis record.
+    pub synthesis: SynthesisRecord,
 }
 
 struct Check<'a>(&'a str);
@@ -283,15 +297,16 @@ impl Check<'_> {
         }
         Ok(())
     }
-    fn optional(&self, f: &str, xs: &[Option<f64>], len: usize) -> Result<(), SchemaError> {
-        if xs.len() != len {
+    fn rows(&self, f: &str, h: &HRows, len: usize) -> Result<(), SchemaError> {
+        self.matrix(&format!("{f}.a"), &h.a, h.a.len(), len)?;
+        self.vector(&format!("{f}.b"), &h.b, h.a.len())?;
+        if !h.names.is_empty() && h.names.len() != h.b.len() {
             return Err(SchemaError::invalid(
-                self.field(f),
-                format!("has {} entries, expected {len}", xs.len()),
+                self.field(&format!("{f}.names")),
+                format!("has {} names for {} rows", h.names.len(), h.b.len()),
             ));
         }
-        let v: Vec<f64> = xs.iter().flatten().copied().collect();
-        self.finite(f, &v)
+        Ok(())
     }
 }
 
@@ -339,30 +354,43 @@ impl TubeFile {
             ));
         }
         let (n, m) = (N_STATES, N_INPUTS);
-        if self.state_names.len() != n {
-            return Err(SchemaError::invalid(
-                "state_names",
-                format!("expected {n} names"),
-            ));
-        }
-        if self.input_names.len() != m {
-            return Err(SchemaError::invalid(
-                "input_names",
-                format!("expected {m} names"),
-            ));
-        }
         let md = &self.model;
         for (f, x) in [
+            ("model.ts", md.ts),
+            ("model.v_nominal", md.v_nominal),
             ("model.mass", md.mass),
             ("model.yaw_inertia", md.yaw_inertia),
             ("model.a", md.a),
             ("model.b", md.b),
             ("model.cornering_stiffness", md.cornering_stiffness),
             ("model.mu", md.mu),
-            ("model.v_nominal", md.v_nominal),
-            ("model.ts", md.ts),
         ] {
             positive(f, x)?;
+        }
+        if md.state_names.len() != n || md.input_names.len() != m {
+            return Err(SchemaError::invalid(
+                "model.state_names",
+                format!("expected {n} state and {m} input names"),
+            ));
+        }
+        let c = Check("model.");
+        c.matrix("a_cont", &md.a_cont, n, n)?;
+        c.matrix("b_cont", &md.b_cont, n, m)?;
+        c.matrix("ad", &md.ad, n, n)?;
+        c.matrix("bd", &md.bd, n, m)?;
+        c.matrix("gamma", &md.gamma, n, n)?;
+        let c = Check("gain.");
+        c.matrix("k", &self.gain.k, m, n)?;
+        c.matrix("q", &self.gain.q, n, n)?;
+        c.matrix("r", &self.gain.r, m, m)?;
+        if self.gain.structure != "block" && self.gain.structure != "full" {
+            return Err(SchemaError::invalid(
+                "gain.structure",
+                format!(
+                    "is {:?}, expected \"block\" or \"full\"",
+                    self.gain.structure
+                ),
+            ));
         }
         let c = Check("disturbance.");
         if self.disturbance.reading != "PerStep" && self.disturbance.reading != "Rate" {
@@ -375,33 +403,34 @@ impl TubeFile {
             ));
         }
         c.vector("w_max", &self.disturbance.w_max, n)?;
+        c.vector("w_lo", &self.disturbance.w_lo, n)?;
+        c.vector("w_hi", &self.disturbance.w_hi, n)?;
         c.matrix("generators", &self.disturbance.generators, n, n)?;
-        let c = Check("envelope.");
-        c.optional("lo", &self.envelope.lo, n)?;
-        c.optional("hi", &self.envelope.hi, n)?;
-        c.finite("alpha_max", &[self.envelope.alpha_max])?;
-        c.finite("slip_gain", &[self.envelope.slip_gain])?;
-        c.finite("slip_bound", &[self.envelope.slip_bound])?;
-        let c = Check("inputs.");
-        c.vector("lo", &self.inputs.lo, m)?;
-        c.vector("hi", &self.inputs.hi, m)?;
-        c.vector("rate", &self.inputs.rate, m)?;
-        let c = Check("matrices.");
-        c.matrix("ad", &self.matrices.ad, n, n)?;
-        c.matrix("bd", &self.matrices.bd, n, m)?;
-        c.matrix("gamma", &self.matrices.gamma, n, n)?;
-        c.matrix("k", &self.matrices.k, m, n)?;
-        c.matrix("ak", &self.matrices.ak, n, n)?;
-        let c = Check("nonlinearity.");
-        c.matrix("jbar", &self.nonlinearity.jbar, n, n)?;
-        c.matrix("jbar_d", &self.nonlinearity.jbar_d, n, n)?;
-        c.finite("lipschitz", &[self.nonlinearity.lipschitz])?;
-        c.finite("lipschitz_d", &[self.nonlinearity.lipschitz_d])?;
-        let c = Check("analysis.");
-        c.vector("r_star", &self.analysis.r_star, n)?;
-        c.vector("linear_radii", &self.analysis.linear_radii, n)?;
-        for (i, it) in self.analysis.iterations.iter().enumerate() {
-            c.vector(&format!("iterations[{i}].radii"), &it.radii, n)?;
+        let c = Check("bound.");
+        if self.bound.mode != "componentwise" && self.bound.mode != "paper" {
+            return Err(SchemaError::invalid(
+                "bound.mode",
+                format!(
+                    "is {:?}, expected \"componentwise\" or \"paper\"",
+                    self.bound.mode
+                ),
+            ));
+        }
+        c.matrix("jacobian_bound", &self.bound.jacobian_bound, n, n)?;
+        c.matrix("jbar", &self.bound.jbar, n, n)?;
+        c.finite("lipschitz", &[self.bound.lipschitz])?;
+        let c = Check("constraints.");
+        c.rows("state", &self.constraints.state, n)?;
+        c.rows("input", &self.constraints.input, m)?;
+        c.vector("input_rate_lo", &self.constraints.input_rate_lo, m)?;
+        c.vector("input_rate_hi", &self.constraints.input_rate_hi, m)?;
+        let c = Check("synthesis.");
+        c.vector("r_star", &self.synthesis.r_star, n)?;
+        c.vector("linear_radii", &self.synthesis.linear_radii, n)?;
+        c.finite("small_gain", &[self.synthesis.small_gain])?;
+        c.finite("disturbance_margin", &[self.synthesis.disturbance_margin])?;
+        for (i, it) in self.synthesis.record.iter().enumerate() {
+            c.vector(&format!("record[{i}].radii"), &it.radii, n)?;
         }
         self.validate_tube()?;
         self.validate_tightened()
@@ -411,10 +440,11 @@ impl TubeFile {
         let n = N_STATES;
         let t = &self.tube;
         let c = Check("tube.");
+        c.vector("box_radius", &t.box_radius, n)?;
         c.vector("r_bar", &t.r_bar, n)?;
-        c.vector("radii", &t.radii, n)?;
         c.finite("s_z", &[t.s_z])?;
         c.finite("y_z", &[t.y_z])?;
+        c.rows("h", &t.h, n)?;
         let mut covered = [false; N_STATES];
         for (k, b) in t.blocks.iter().enumerate() {
             let f = format!("blocks[{k}]");
@@ -428,10 +458,9 @@ impl TubeFile {
                 }
                 covered[s] = true;
             }
-            c.vector(&format!("{f}.zonotope.center"), &b.zonotope.center, nb)?;
-            let g = &b.zonotope.generators;
-            let cols = g.first().map_or(0, |r| r.len());
-            c.matrix(&format!("{f}.zonotope.generators"), g, nb, cols)?;
+            c.vector(&format!("{f}.center"), &b.center, nb)?;
+            let cols = b.generators.first().map_or(0, |r| r.len());
+            c.matrix(&format!("{f}.generators"), &b.generators, nb, cols)?;
             let wc = b.w_tilde.first().map_or(0, |r| r.len());
             c.matrix(&format!("{f}.w_tilde"), &b.w_tilde, nb, wc)?;
             if !(b.alpha >= 0.0 && b.alpha < 1.0) {
@@ -447,9 +476,6 @@ impl TubeFile {
                 "do not cover every state",
             ));
         }
-        let h = &t.outer;
-        c.matrix("outer.a", &h.a, h.a.len(), n)?;
-        c.vector("outer.b", &h.b, h.a.len())?;
         Ok(())
     }
 
@@ -457,37 +483,30 @@ impl TubeFile {
         let (n, m) = (N_STATES, N_INPUTS);
         let t = &self.tightened;
         let c = Check("tightened.");
-        for (i, r) in t.state_rows.iter().enumerate() {
-            c.vector(&format!("state_rows[{i}].a"), &r.a, n)?;
-            c.finite(&format!("state_rows[{i}].b"), &[r.b, r.b_tight])?;
-        }
-        c.optional("state_lo", &t.state_lo, n)?;
-        c.optional("state_hi", &t.state_hi, n)?;
-        c.vector("input_lo", &t.input_lo, m)?;
-        c.vector("input_hi", &t.input_hi, m)?;
-        c.vector("input_rate", &t.input_rate, m)?;
-        for i in 0..n {
-            if let (Some(lo), Some(hi)) = (t.state_lo[i], t.state_hi[i]) {
-                if lo > hi {
-                    return Err(SchemaError::invalid(
-                        format!("tightened.state_lo[{i}]"),
-                        format!(
-                            "the tightened {} range [{lo}, {hi}] is empty",
-                            self.state_names[i]
-                        ),
-                    ));
+        c.rows("state", &t.state, n)?;
+        c.rows("input", &t.input, m)?;
+        c.vector("input_rate_lo", &t.input_rate_lo, m)?;
+        c.vector("input_rate_hi", &t.input_rate_hi, m)?;
+        // a pair of opposite rows a x ≤ b, −a x ≤ b' with b < −b' is an empty set
+        for (rows, what) in [(&t.state, "state"), (&t.input, "input")] {
+            for (i, ai) in rows.a.iter().enumerate() {
+                for (j, aj) in rows.a.iter().enumerate().skip(i + 1) {
+                    let opposite = ai.iter().zip(aj).all(|(x, y)| *x == -*y);
+                    if opposite && rows.b[i] < -rows.b[j] {
+                        let name = rows
+                            .names
+                            .get(i)
+                            .cloned()
+                            .unwrap_or_else(|| format!("row {i}"));
+                        return Err(SchemaError::invalid(
+                            format!("tightened.{what}.b[{i}]"),
+                            format!(
+                                "the tightened set is empty in {name}: {} < {}",
+                                rows.b[i], -rows.b[j]
+                            ),
+                        ));
+                    }
                 }
-            }
-        }
-        for j in 0..m {
-            if t.input_lo[j] > t.input_hi[j] {
-                return Err(SchemaError::invalid(
-                    format!("tightened.input_lo[{j}]"),
-                    format!(
-                        "the tightened {} range [{}, {}] is empty",
-                        self.input_names[j], t.input_lo[j], t.input_hi[j]
-                    ),
-                ));
             }
         }
         Ok(())

@@ -4,11 +4,8 @@
 //! Parsing errors carry RON's line and column; a value that parses but is out of range is
 //! reported with the field's path and the line and column where that field is written.
 
-use super::{BicycleModel, Envelope, VehicleError, VehicleParams};
+use crate::model::{BicycleModel, Envelope, VehicleError, VehicleParams};
 use serde::{Deserialize, Serialize};
-
-/// The built-in default car (paper Table 1), compiled in for `cargo run --release`.
-pub const DEFAULT_VEHICLE: &str = include_str!("../../examples/vehicles/gao2014.ron");
 
 /// A closed interval `(lo, hi)`.
 pub type Interval = (f64, f64);
@@ -275,7 +272,7 @@ impl VehicleFile {
                 vec!["disturbance"],
                 format!(
                     "disturbance: entry {i} ({}) must be finite and non-negative, is {}",
-                    super::STATE_NAMES[i],
+                    crate::model::STATE_NAMES[i],
                     w[i]
                 ),
             );

@@ -247,6 +247,6 @@ mod tests {
         // derived quantities of the paper's car
         let p = VehicleParams::gao2014(0.5);
         assert!((p.p() - 3344.0 / (2050.0 * 1.47)).abs() < 1e-12);
-        assert!((p.fzf() + p.fzr() - 2050.0 * crate::vehicle::GRAVITY / 2.0).abs() < 1e-9);
+        assert!((p.fzf() + p.fzr() - 2050.0 * crate::model::GRAVITY / 2.0).abs() < 1e-9);
     }
 }

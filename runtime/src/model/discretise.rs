@@ -3,7 +3,7 @@
 //! Bd = Γ B. The exponential is nalgebra's scaling-and-squaring Padé approximant, checked
 //! against SciPy's `expm` to 1e-12 relative (`tests/vehicle_discretise.rs`).
 
-use super::model::{BicycleModel, Input, State};
+use super::bicycle::{BicycleModel, Input, State};
 use super::VehicleError;
 use nalgebra::{DMatrix, SMatrix};
 
@@ -66,7 +66,7 @@ impl Discrete {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::vehicle::VehicleParams;
+    use crate::model::VehicleParams;
 
     #[test]
     fn zoh_of_the_linear_part_matches_a_fine_integration() {
