@@ -11,6 +11,7 @@ use tubesynth::tube::{
     check, mrpi, synthesize, BlockTube, MrpiOutcome, MrpiSettings, Synthesis, Tube, TubeError,
 };
 use tubesynth::vehicle::{Input, State, VehicleFile, DEFAULT_VEHICLE};
+use tubesynth_runtime::SchemaFile;
 
 fn default_file() -> VehicleFile {
     VehicleFile::parse(DEFAULT_VEHICLE).unwrap()

@@ -10,4 +10,4 @@
 pub mod model;
 pub mod schema;
 
-pub use schema::{FileFormat, PolytopeFile, SchemaError, TubeFile};
+pub use schema::{FileFormat, PolytopeFile, SchemaError, SchemaFile, TubeFile};

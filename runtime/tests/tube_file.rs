@@ -2,7 +2,7 @@
 //! non-finite numbers and empty tightened sets are refused with the field named.
 
 use std::path::PathBuf;
-use tubesynth_runtime::{FileFormat, SchemaError, TubeFile};
+use tubesynth_runtime::{FileFormat, SchemaError, SchemaFile, TubeFile};
 
 fn shipped(ext: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../sets/gao2014.tube.{ext}"))

@@ -3,7 +3,7 @@
 use super::CliError;
 use crate::io::write_atomic;
 use crate::tube::{Mode, SmallGain};
-use crate::vehicle::{spectral_radius, TubeDesign, VehicleFile, DEFAULT_VEHICLE, LAT, LON};
+use crate::vehicle::{spectral_radius, TubeDesign, VehicleFile, LAT, LON};
 use nalgebra::{DMatrix, SMatrix};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -117,21 +117,11 @@ fn print_matrix(out: &mut dyn std::io::Write, name: &str, m: &[Vec<f64>]) -> std
 
 /// Run `tubesynth model`.
 pub fn run(args: ModelArgs, out: &mut dyn std::io::Write) -> Result<(), CliError> {
-    let (label, text) = match &args.vehicle {
-        Some(p) => {
-            let t = std::fs::read_to_string(p).map_err(|e| CliError::Vehicle {
-                path: p.display().to_string(),
-                message: format!("cannot read: {e}"),
-            })?;
-            (p.display().to_string(), t)
-        }
-        None => ("built-in gao2014".to_string(), DEFAULT_VEHICLE.to_string()),
-    };
+    let (label, f) = super::synth::load_vehicle(args.vehicle.as_deref())?;
     let fail = |message: String| CliError::Vehicle {
         path: label.clone(),
         message,
     };
-    let f = VehicleFile::parse(&text).map_err(|e| fail(e.to_string()))?;
     let r = report(&f).map_err(fail)?;
     if let Some(json) = &args.json {
         if json.extension().is_none_or(|e| e != "json") {

@@ -6,7 +6,7 @@ use crate::tube::{disturbance_margin, synthesize, IterationStatus, Synthesis, Tu
 use crate::vehicle::{Bounding, VehicleFile, DEFAULT_VEHICLE, INPUT_NAMES, STATE_NAMES};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
-use tubesynth_runtime::schema::{FileFormat, TubeFile};
+use tubesynth_runtime::schema::{FileFormat, SchemaFile, TubeFile};
 
 /// Arguments of `tubesynth synth`.
 #[derive(Debug, clap::Args)]

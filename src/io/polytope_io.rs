@@ -9,7 +9,8 @@ use crate::polytope::{HRep, Polytope, PolytopeError, Zonotope, ZonotopeLimits};
 use nalgebra::{DMatrix, DVector};
 use std::path::Path;
 use tubesynth_runtime::schema::{
-    FileFormat, HFile, PolytopeFile, SchemaError, ZFile, POLYTOPE_FORMAT, POLYTOPE_VERSION,
+    FileFormat, HFile, PolytopeFile, SchemaError, SchemaFile, ZFile, POLYTOPE_FORMAT,
+    POLYTOPE_VERSION,
 };
 
 /// A set read from a file.

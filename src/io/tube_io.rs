@@ -12,8 +12,8 @@ use crate::vehicle::{
 use nalgebra::{DMatrix, DVector};
 use tubesynth_runtime::schema::{
     BoundRecord, CertificateRecord, ConstraintsRecord, DisturbanceRecord, GainRecord, HRows,
-    IterationEntry, ModelRecord, SynthesisRecord, TightenedRecord, TubeBlockRecord, TubeFile,
-    TubeRecord, TUBE_FORMAT, TUBE_VERSION,
+    IterationEntry, ModelRecord, SchemaFile, SynthesisRecord, TightenedRecord, TubeBlockRecord,
+    TubeFile, TubeRecord, TUBE_FORMAT, TUBE_VERSION,
 };
 
 /// Relative agreement required between stored and recomputed matrices.

@@ -2,12 +2,14 @@
 
 mod error;
 mod format;
+mod header;
 mod polytope_file;
 mod tube_file;
 mod vehicle_file;
 
 pub use error::SchemaError;
 pub use format::FileFormat;
+pub use header::{check_header, SchemaFile};
 pub use polytope_file::{HFile, PolytopeFile, ZFile, POLYTOPE_FORMAT, POLYTOPE_VERSION};
 pub use tube_file::{
     BoundRecord, CertificateRecord, ConstraintsRecord, DisturbanceRecord, GainRecord, HRows,

@@ -9,9 +9,9 @@
 //! At least one of them must be present. Validation checks the header, every row's length
 //! and every number's finiteness, and names the first offending field.
 
-use super::{FileFormat, SchemaError};
+use super::header::{check_header, SchemaFile};
+use super::SchemaError;
 use serde::{Deserialize, Serialize};
-use std::path::Path;
 
 /// Value of the `format` field.
 pub const POLYTOPE_FORMAT: &str = "tubesynth-polytope";
@@ -88,38 +88,15 @@ fn check_finite(field: &str, xs: &[f64]) -> Result<(), SchemaError> {
     }
 }
 
-impl PolytopeFile {
-    /// Read and validate a file; the format is chosen by extension.
-    pub fn load(path: &Path) -> Result<Self, SchemaError> {
-        let fmt = FileFormat::from_path(path)?;
-        let text = std::fs::read_to_string(path)?;
-        Self::parse(&text, fmt)
-    }
-
-    /// Parse and validate text.
-    pub fn parse(text: &str, fmt: FileFormat) -> Result<Self, SchemaError> {
-        let f: Self = fmt.parse(text)?;
-        f.validate()?;
-        Ok(f)
-    }
-
+impl SchemaFile for PolytopeFile {
     /// Check header, shapes and finiteness.
-    pub fn validate(&self) -> Result<(), SchemaError> {
-        if self.format != POLYTOPE_FORMAT {
-            return Err(SchemaError::invalid(
-                "format",
-                format!("is {:?}, expected {POLYTOPE_FORMAT:?}", self.format),
-            ));
-        }
-        if self.version != POLYTOPE_VERSION {
-            return Err(SchemaError::invalid(
-                "version",
-                format!(
-                    "is {}, this build reads version {POLYTOPE_VERSION}",
-                    self.version
-                ),
-            ));
-        }
+    fn validate(&self) -> Result<(), SchemaError> {
+        check_header(
+            &self.format,
+            self.version,
+            POLYTOPE_FORMAT,
+            POLYTOPE_VERSION,
+        )?;
         let n = self.dim;
         if n == 0 {
             return Err(SchemaError::invalid("dim", "must be at least 1"));
@@ -175,6 +152,7 @@ impl PolytopeFile {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::FileFormat;
 
     #[test]
     fn header_shapes_and_numbers_are_checked() {

@@ -6,9 +6,9 @@
 //! Unbounded limits (the distance `s`) are `null` in JSON and `None` in RON.
 //! The field-by-field reference is `docs/set-file.md`.
 
+use super::header::{check_header, SchemaFile};
 use super::{FileFormat, SchemaError, VehicleFile};
 use serde::{Deserialize, Serialize};
-use std::path::Path;
 
 /// The `format` field of a tube set file.
 pub const TUBE_FORMAT: &str = "tubesynth-tube";
@@ -112,13 +112,14 @@ pub struct HRows {
     pub names: Vec<String>,
 }
 
-/// Untightened constraints.
+/// A constraint set: state rows, input rows and the input-rate box (untightened in
+/// `constraints`, tightened in `tightened`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ConstraintsRecord {
-    /// Ξ: the envelope's finite box rows and the two rear-slip rows.
+    /// Ξ (or Ξ̄): the envelope's finite box rows and the two rear-slip rows.
     pub state: HRows,
-    /// U.
+    /// U (or Ū).
     pub input: HRows,
     /// ΔU lower bounds (per step).
     pub input_rate_lo: Vec<f64>,
@@ -168,19 +169,9 @@ pub struct TubeRecord {
     pub y_z: f64,
 }
 
-/// Tightened constraints.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TightenedRecord {
-    /// Ξ̄ = Ξ ⊖ Z (rows of `constraints.state` with tightened offsets).
-    pub state: HRows,
-    /// Ū = U ⊖ K Z.
-    pub input: HRows,
-    /// ΔU lower bounds (not tightened).
-    pub input_rate_lo: Vec<f64>,
-    /// ΔU upper bounds (not tightened).
-    pub input_rate_hi: Vec<f64>,
-}
+/// Tightened constraints Ξ̄ = Ξ ⊖ Z, Ū = U ⊖ K Z, with the rows of the untightened ones; ΔU
+/// is not tightened.
+pub type TightenedRecord = ConstraintsRecord;
 
 /// How the tube was certified.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -321,38 +312,10 @@ fn positive(field: &str, x: f64) -> Result<(), SchemaError> {
     }
 }
 
-impl TubeFile {
-    /// Read and validate a `.tube.ron` or `.tube.json` file.
-    pub fn load(path: &Path) -> Result<Self, SchemaError> {
-        let fmt = FileFormat::from_path(path)?;
-        let text = std::fs::read_to_string(path)?;
-        Self::parse(&text, fmt)
-    }
-
-    /// Parse and validate text.
-    pub fn parse(text: &str, fmt: FileFormat) -> Result<Self, SchemaError> {
-        let f: Self = fmt.parse(text)?;
-        f.validate()?;
-        Ok(f)
-    }
-
+impl SchemaFile for TubeFile {
     /// Header, every dimension, every number's finiteness, and non-empty tightened sets.
-    pub fn validate(&self) -> Result<(), SchemaError> {
-        if self.format != TUBE_FORMAT {
-            return Err(SchemaError::invalid(
-                "format",
-                format!("is {:?}, expected {TUBE_FORMAT:?}", self.format),
-            ));
-        }
-        if self.version != TUBE_VERSION {
-            return Err(SchemaError::invalid(
-                "version",
-                format!(
-                    "is {}, this build reads version {TUBE_VERSION}",
-                    self.version
-                ),
-            ));
-        }
+    fn validate(&self) -> Result<(), SchemaError> {
+        check_header(&self.format, self.version, TUBE_FORMAT, TUBE_VERSION)?;
         let (n, m) = (N_STATES, N_INPUTS);
         let md = &self.model;
         for (f, x) in [
@@ -435,7 +398,9 @@ impl TubeFile {
         self.validate_tube()?;
         self.validate_tightened()
     }
+}
 
+impl TubeFile {
     fn validate_tube(&self) -> Result<(), SchemaError> {
         let n = N_STATES;
         let t = &self.tube;
