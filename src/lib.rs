@@ -12,6 +12,7 @@
 
 pub mod cli;
 pub mod io;
+pub mod plot;
 pub mod polytope;
 pub mod tube;
 pub mod vehicle;

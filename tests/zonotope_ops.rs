@@ -197,3 +197,20 @@ fn reach_sets_agree_between_polytopes_and_zonotopes() {
     }
     assert_eq!(omega.n_generators(), 30);
 }
+
+#[test]
+fn compact_merges_only_truly_parallel_generators() {
+    // 1e-8 rad apart: merging them would lose a sliver of width 1e-8 in (0, 1)
+    let g = DMatrix::from_row_slice(2, 3, &[1.0, 1.0, -2.0, 0.0, 1e-8, 0.0]);
+    let z = Zonotope::new(DVector::zeros(2), g).unwrap();
+    let c = z.compact();
+    assert_eq!(
+        c.n_generators(),
+        2,
+        "(1, 0) and (−2, 0) merge, (1, 1e-8) stays"
+    );
+    let d = DVector::from_vec(vec![0.0, 1.0]);
+    assert_eq!(c.support(&d).unwrap().0, z.support(&d).unwrap().0);
+    let e = DVector::from_vec(vec![1.0, 0.0]);
+    assert_eq!(c.support(&e).unwrap().0, 4.0);
+}

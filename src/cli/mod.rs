@@ -7,6 +7,7 @@
 mod error;
 mod model;
 mod mrpi;
+mod plot;
 mod poly;
 mod synth;
 
@@ -33,6 +34,8 @@ pub enum Command {
     Model(model::ModelArgs),
     /// Synthesise the certified tube and tightened sets of a vehicle file (default: built-in).
     Synth(synth::SynthArgs),
+    /// SVG plots of a tube set file: projections of Z, Ξ and Ξ̄, K·Z, Algorithm 1's iterates.
+    Plot(plot::PlotArgs),
     /// The linear ε-mRPI set of e⁺ = A e + w, w ∈ W (Raković et al. 2005).
     Mrpi(mrpi::MrpiArgs),
     /// Re-check a tube set file's certificate and tightened sets from its data alone.
@@ -42,19 +45,40 @@ pub enum Command {
 /// Run a parsed command line, writing human output to `out`.
 pub fn run(cli: Cli, out: &mut dyn std::io::Write) -> Result<(), CliError> {
     match cli.command {
-        None => synth::run(
-            synth::SynthArgs {
-                vehicle: None,
-                output: "sets".into(),
-                mode: None,
-            },
-            out,
-        )
-        .map(|_| ()),
+        None => default_job(out),
         Some(Command::Poly(cmd)) => poly::run(cmd, out),
         Some(Command::Model(args)) => model::run(args, out),
         Some(Command::Synth(args)) => synth::run(args, out).map(|_| ()),
         Some(Command::Verify(args)) => synth::run_verify(args, out),
         Some(Command::Mrpi(args)) => mrpi::run(args, out),
+        Some(Command::Plot(args)) => plot::run(args, out),
     }
+}
+
+/// The main job: synthesise the built-in default car into `sets/`, then draw its `--all`
+/// figure next to it.
+fn default_job(out: &mut dyn std::io::Write) -> Result<(), CliError> {
+    let set = synth::run(
+        synth::SynthArgs {
+            vehicle: None,
+            output: "sets".into(),
+            mode: None,
+        },
+        out,
+    )?;
+    let tf = {
+        use tubesynth_runtime::schema::{SchemaFile, TubeFile};
+        TubeFile::load(&set).map_err(|e| CliError::Vehicle {
+            path: set.display().to_string(),
+            message: e.to_string(),
+        })?
+    };
+    let svg = plot::default_svg_path(&set);
+    plot::write_figure(&tf, &set.display().to_string(), &svg, plot::FigureKind::All)?;
+    writeln!(
+        out,
+        "wrote {} (tube projections and K·Z per input)",
+        svg.display()
+    )?;
+    Ok(())
 }

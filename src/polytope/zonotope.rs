@@ -9,6 +9,9 @@ use super::lp::{solve, LpStatus};
 use super::tolerance::LP_TOL;
 use nalgebra::{DMatrix, DVector};
 
+/// Sine of the angle below which [`Zonotope::compact`] treats two generators as parallel.
+pub const PARALLEL_SINE: f64 = 1e-13;
+
 /// A zonotope `c ⊕ G [−1, 1]^m`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Zonotope {
@@ -175,9 +178,13 @@ impl Zonotope {
                 continue;
             }
             for k in kept.iter_mut() {
-                let kn = k.norm();
-                let cos = k.dot(&g) / (kn * nr);
-                if (cos.abs() - 1.0).abs() <= 1e-14 {
+                // parallel when the sine of the angle is at rounding level; a cosine test
+                // (|cos| ≈ 1 to 1e-14) would merge generators 1e-7 rad apart, and the merged
+                // sum is a strictly smaller set
+                let kk = k.norm_squared();
+                let residual = (g - &*k * (k.dot(&g) / kk)).norm();
+                if residual <= PARALLEL_SINE * nr {
+                    let kn = kk.sqrt();
                     *k *= (kn + nr) / kn;
                     continue 'outer;
                 }

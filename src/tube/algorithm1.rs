@@ -113,6 +113,17 @@ pub fn algorithm1(
     mode: Mode,
     limits: &IterationLimits,
 ) -> Result<Algorithm1, TubeError> {
+    algorithm1_observed(d, mode, limits, &mut |_, _| {})
+}
+
+/// [`algorithm1`], calling `observe(i, generators per block)` with every iterate Ω_i
+/// (centre 0), e.g. to keep the projections a plot of the nested iterates needs.
+pub fn algorithm1_observed(
+    d: &TubeDesign,
+    mode: Mode,
+    limits: &IterationLimits,
+    observe: &mut dyn FnMut(usize, &[DMatrix<f64>]),
+) -> Result<Algorithm1, TubeError> {
     let n = d.ak.nrows();
     let mut gens: Vec<DMatrix<f64>> = d
         .blocks
@@ -143,6 +154,7 @@ pub fn algorithm1(
             .fold(0.0, f64::max);
         let generators = gens.iter().map(|g| g.ncols()).sum();
         r = next_r;
+        observe(record.len() + 1, &gens);
         record.push(IterationRecord {
             radii: r.iter().copied().collect(),
             step,

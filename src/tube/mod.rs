@@ -20,7 +20,8 @@ mod synthesis;
 mod tighten;
 
 pub use algorithm1::{
-    algorithm1, step_disturbance, Algorithm1, IterationLimits, IterationRecord, IterationStatus,
+    algorithm1, algorithm1_observed, step_disturbance, Algorithm1, IterationLimits,
+    IterationRecord, IterationStatus,
 };
 pub use certificate::{check, Certificate, GENERATOR_AGREEMENT};
 pub use certified::{

@@ -14,7 +14,7 @@ pub use design::{Block, TubeDesign};
 pub use riccati::{lqr, solve_dare, spectral_radius, DareSolution, RESIDUAL_TOL};
 pub use tubesynth_runtime::model::{
     discretise, expm, BicycleModel, Discrete, Envelope, Input, State, VehicleError, VehicleParams,
-    GRAVITY, INPUT_NAMES, LAT, LAT_INPUT, LON, LON_INPUTS, STATE_NAMES,
+    GRAVITY, INPUT_NAMES, LAT, LAT_INPUT, LON, LON_INPUTS, STATE_NAMES, STATE_UNITS,
 };
 pub use tubesynth_runtime::schema::{
     Bounding, Disturbance, EnvelopeFile, InputsFile, Interval, SynthesisFile, TubeGain,

@@ -24,6 +24,8 @@ pub type Input = SVector<f64, 3>;
 
 /// State names, in order (as used in files).
 pub const STATE_NAMES: [&str; 6] = ["vy_p", "vx_p", "yaw_rate", "e_psi", "e_y", "s"];
+/// SI units of the states, in order.
+pub const STATE_UNITS: [&str; 6] = ["m/s", "m/s", "rad/s", "rad", "m", "m"];
 /// Input names, in order.
 pub const INPUT_NAMES: [&str; 3] = ["beta_xf", "beta_yf", "beta_r"];
 /// States of the lateral block.

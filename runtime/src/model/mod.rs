@@ -17,6 +17,7 @@ mod params;
 
 pub use bicycle::{
     BicycleModel, Input, State, INPUT_NAMES, LAT, LAT_INPUT, LON, LON_INPUTS, STATE_NAMES,
+    STATE_UNITS,
 };
 pub use discretise::{discretise, expm, Discrete};
 pub use envelope::Envelope;

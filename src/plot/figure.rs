@@ -1,0 +1,116 @@
+//! The plain data a figure is made of.
+
+/// What a shape stands for; it picks the colour, so that every figure uses one legend.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// The envelope Ξ (or U).
+    Envelope,
+    /// The tightened set Ξ̄ = Ξ ⊖ Z.
+    Tightened,
+    /// The tube Z.
+    Tube,
+    /// An iterate or a secondary set (outlines).
+    Iterate,
+    /// The k-th line series of a panel.
+    Series(usize),
+}
+
+/// How a shape is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShapeKind {
+    /// A closed polygon, filled, with its outline.
+    Filled,
+    /// A closed polygon, outline only.
+    Outline,
+    /// An open polyline.
+    Line,
+}
+
+/// A polygon or polyline in the panel's coordinates.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Shape {
+    /// Legend entry (empty: no entry).
+    pub label: String,
+    /// Vertices in order (counter-clockwise for polygons).
+    pub points: Vec<(f64, f64)>,
+    /// How to draw it.
+    pub kind: ShapeKind,
+    /// Colour by role.
+    pub role: Role,
+}
+
+/// Sets on a pair of axes, drawn in order (the first at the back).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SetPanel {
+    /// Panel caption.
+    pub title: String,
+    /// x-axis label with unit.
+    pub x_label: String,
+    /// y-axis label with unit.
+    pub y_label: String,
+    /// The shapes.
+    pub shapes: Vec<Shape>,
+}
+
+/// One group of a bar chart: a demand against a bound.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bar {
+    /// Group name (e.g. an input).
+    pub name: String,
+    /// The demand (e.g. the half-width of K·Z).
+    pub value: f64,
+    /// What it is measured against (e.g. the input's half-width).
+    pub bound: f64,
+}
+
+/// A bar chart of demands against bounds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BarPanel {
+    /// Caption.
+    pub title: String,
+    /// y-axis label.
+    pub y_label: String,
+    /// Legend of the demand bars.
+    pub value_label: String,
+    /// Legend of the bound bars.
+    pub bound_label: String,
+    /// The groups.
+    pub bars: Vec<Bar>,
+}
+
+/// Line series against a common x.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinePanel {
+    /// Caption.
+    pub title: String,
+    /// x-axis label.
+    pub x_label: String,
+    /// y-axis label.
+    pub y_label: String,
+    /// (legend, points) per series.
+    pub series: Vec<(String, Vec<(f64, f64)>)>,
+}
+
+/// One panel of a figure.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Panel {
+    /// Sets.
+    Sets(SetPanel),
+    /// Bars.
+    Bars(BarPanel),
+    /// Lines.
+    Lines(LinePanel),
+}
+
+/// Panels on a grid under one title.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// Figure title.
+    pub title: String,
+    /// The panels, row by row.
+    pub panels: Vec<Panel>,
+    /// Panels per row.
+    pub columns: usize,
+    /// Size of one panel in pixels.
+    pub panel_size: (u32, u32),
+}
