@@ -7,7 +7,13 @@
 
 #![warn(missing_docs)]
 
+mod ancillary;
 pub mod model;
+pub mod mpc;
 pub mod schema;
+mod tube_set;
 
+pub use ancillary::AncillaryInput;
+pub use mpc::{Mpc, MpcError, MpcSettings, Obstacle, Plan, PlanStatus, SqpMode};
 pub use schema::{FileFormat, PolytopeFile, SchemaError, SchemaFile, TubeFile};
+pub use tube_set::{TubeSet, MODEL_AGREEMENT};

@@ -1,0 +1,274 @@
+//! The MPC controller: one call per re-plan, returning a plan (never panicking on a failed QP).
+
+use super::obstacle::Obstacle;
+use super::problem::{assemble, inputs, row_scales, simulate, Layout};
+use super::qp::Qp;
+use super::settings::{MpcSettings, SqpMode};
+use crate::model::{Input, State};
+use crate::tube_set::TubeSet;
+use nalgebra::DVector;
+use std::time::{Duration, Instant};
+
+/// Bad arguments (a failed solve is a [`PlanStatus`], not an error).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MpcError {
+    /// Invalid settings.
+    #[error("MPC settings: {0}")]
+    Settings(String),
+    /// Invalid step input (non-finite state, bad obstacle, …).
+    #[error("MPC input: {0}")]
+    Input(String),
+}
+
+/// How a plan was obtained.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlanStatus {
+    /// One real-time iteration (one QP) solved.
+    RealTimeIteration,
+    /// SQP converged (step below `sqp_tol`).
+    Converged,
+    /// SQP hit `max_sqp_iterations` before converging; the last iterate is returned.
+    NotConverged,
+    /// The QP failed; the plan is the shifted previous one (or u held), and this says why.
+    Fallback(String),
+}
+
+/// A nominal plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// ξ̄_0 … ξ̄_Hp (ξ̄_0 is the state planned from).
+    pub states: Vec<[f64; 6]>,
+    /// ū_0 … ū_{Hp−1}.
+    pub inputs: Vec<[f64; 3]>,
+    /// The slack ε ≥ 0: 0 when every soft constraint holds.
+    pub slack: f64,
+    /// Outcome.
+    pub status: PlanStatus,
+    /// Interior-point iterations, summed over the QPs.
+    pub qp_iterations: u32,
+    /// QPs solved.
+    pub sqp_iterations: usize,
+    /// Wall-clock time of the step.
+    pub solve_time: Duration,
+    /// The cost of (37) on the nonlinear prediction, λε included.
+    pub cost: f64,
+}
+
+/// The nominal MPC on a tube set.
+pub struct Mpc {
+    set: TubeSet,
+    settings: MpcSettings,
+    layout: Layout,
+    scales: Vec<f64>,
+    qp: Option<Qp>,
+    previous: Option<Plan>,
+}
+
+fn finite(xs: &[f64]) -> bool {
+    xs.iter().all(|x| x.is_finite())
+}
+
+impl Mpc {
+    /// A controller for `set`.
+    pub fn new(set: TubeSet, settings: MpcSettings) -> Result<Self, MpcError> {
+        settings.validate()?;
+        let layout = Layout::new(&set, &settings);
+        let scales = row_scales(&set);
+        Ok(Self {
+            set,
+            settings,
+            layout,
+            scales,
+            qp: None,
+            previous: None,
+        })
+    }
+
+    /// The set it plans on.
+    pub fn set(&self) -> &TubeSet {
+        &self.set
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &MpcSettings {
+        &self.settings
+    }
+
+    /// Forget the previous plan (the next step starts from zero increments).
+    pub fn reset(&mut self) {
+        self.previous = None;
+    }
+
+    /// Plan from state `xi0` with the previously applied input `u_prev`, the obstacles in view
+    /// and the road heading-rate preview ψ̇_d over the horizon (missing entries: 0).
+    pub fn step(
+        &mut self,
+        xi0: &[f64; 6],
+        u_prev: &[f64; 3],
+        obstacles: &[Obstacle],
+        preview: &[f64],
+    ) -> Result<Plan, MpcError> {
+        let started = Instant::now();
+        if !finite(xi0) || !finite(u_prev) || !finite(preview) {
+            return Err(MpcError::Input(
+                "state, previous input and preview must be finite".into(),
+            ));
+        }
+        if let Some(o) = obstacles.iter().find(|o| !o.is_valid()) {
+            return Err(MpcError::Input(format!("invalid obstacle {o:?}")));
+        }
+        let xi0 = State::from_column_slice(xi0);
+        let u_prev = Input::from_column_slice(u_prev);
+        let obstacles = self.in_view(&xi0, obstacles);
+        let (st, lay) = (&self.settings, &self.layout);
+        let mut z = self.initial_guess(&u_prev);
+        let iterations = match st.mode {
+            SqpMode::RealTime => 1,
+            SqpMode::Converged => st.max_sqp_iterations,
+        };
+        let (mut qp_iterations, mut sqp_iterations) = (0, 0);
+        let mut status = PlanStatus::NotConverged;
+        for _ in 0..iterations {
+            let u = inputs(st, lay, &z, &u_prev);
+            let traj = simulate(&self.set.model, &xi0, &u, preview);
+            let data = assemble(
+                &self.set,
+                st,
+                lay,
+                &self.scales,
+                &z,
+                &traj,
+                &u_prev,
+                &obstacles,
+            );
+            let result = match self.qp.as_mut() {
+                Some(qp) => qp.update_and_solve(&data),
+                None => Qp::new(&data, st.qp_max_iter).map(|mut qp| {
+                    let r = qp.solve();
+                    self.qp = Some(qp);
+                    r
+                }),
+            };
+            sqp_iterations += 1;
+            let r = match result {
+                Ok(r) => r,
+                Err(e) => return Ok(self.fallback(&xi0, &u_prev, preview, e, started)),
+            };
+            qp_iterations += r.iterations;
+            let Some(znew) = r.z else {
+                let why = format!("QP {:?} after {} iterations", r.status, r.iterations);
+                return Ok(self.fallback(&xi0, &u_prev, preview, why, started));
+            };
+            let znew = DVector::from_column_slice(&znew[..lay.nz]);
+            let step = (&znew - &z).rows(0, lay.nz - 1).amax();
+            z = znew;
+            if st.mode == SqpMode::RealTime {
+                status = PlanStatus::RealTimeIteration;
+            } else if step <= st.sqp_tol {
+                status = PlanStatus::Converged;
+                break;
+            }
+        }
+        let u = inputs(st, lay, &z, &u_prev);
+        let traj = simulate(&self.set.model, &xi0, &u, preview);
+        let slack = z[lay.eps()].max(0.0);
+        let plan = Plan {
+            cost: self.cost(&traj, &u, &u_prev, slack),
+            states: traj.iter().map(|x| std::array::from_fn(|i| x[i])).collect(),
+            inputs: u.iter().map(|x| std::array::from_fn(|i| x[i])).collect(),
+            slack,
+            status,
+            qp_iterations,
+            sqp_iterations,
+            solve_time: started.elapsed(),
+        };
+        self.previous = Some(plan.clone());
+        Ok(plan)
+    }
+
+    /// The obstacles the QP has slots for: the nearest ones not yet passed.
+    fn in_view(&self, xi0: &State, obstacles: &[Obstacle]) -> Vec<Obstacle> {
+        let mut v: Vec<Obstacle> = obstacles
+            .iter()
+            .filter(|o| o.s_o + o.a_o + self.set.s_z >= xi0[5])
+            .copied()
+            .collect();
+        v.sort_by(|a, b| (a.s_o - xi0[5]).abs().total_cmp(&(b.s_o - xi0[5]).abs()));
+        v.truncate(self.layout.no);
+        v
+    }
+
+    /// The previous plan's inputs shifted by one step, as block increments from `u_prev`.
+    fn initial_guess(&self, u_prev: &Input) -> DVector<f64> {
+        let (st, lay) = (&self.settings, &self.layout);
+        let mut z = DVector::zeros(lay.nz);
+        let Some(prev) = &self.previous else {
+            return z;
+        };
+        let shifted: Vec<[f64; 3]> = (0..lay.hp)
+            .map(|k| prev.inputs[(k + 1).min(prev.inputs.len() - 1)])
+            .collect();
+        for j in 0..lay.nb {
+            let steps: Vec<usize> = (j * st.hi..((j + 1) * st.hi).min(st.hc)).collect();
+            for i in 0..3 {
+                let mean = steps
+                    .iter()
+                    .map(|&k| shifted[k][i] - if k == 0 { u_prev[i] } else { shifted[k - 1][i] })
+                    .sum::<f64>()
+                    / steps.len() as f64;
+                z[3 * j + i] = mean.clamp(-self.set.rate[i], self.set.rate[i]);
+            }
+        }
+        z
+    }
+
+    fn cost(&self, traj: &[State], u: &[Input], u_prev: &Input, slack: f64) -> f64 {
+        let st = &self.settings;
+        let r = st
+            .reference
+            .unwrap_or([0.0, self.set.v_nominal(), 0.0, 0.0, 0.0, 0.0]);
+        let mut c = st.lambda * slack;
+        let mut last = *u_prev;
+        for k in 0..st.hp {
+            c += (0..6)
+                .map(|i| st.q[i] * (traj[k][i] - r[i]).powi(2))
+                .sum::<f64>();
+            c += (0..3).map(|i| st.r[i] * u[k][i].powi(2)).sum::<f64>();
+            c += (0..3)
+                .map(|i| st.s[i] * (u[k][i] - last[i]).powi(2))
+                .sum::<f64>();
+            last = u[k];
+        }
+        c
+    }
+
+    fn fallback(
+        &mut self,
+        xi0: &State,
+        u_prev: &Input,
+        preview: &[f64],
+        why: String,
+        started: Instant,
+    ) -> Plan {
+        let hp = self.settings.hp;
+        let u: Vec<Input> = match &self.previous {
+            Some(p) => (0..hp)
+                .map(|k| Input::from_column_slice(&p.inputs[(k + 1).min(p.inputs.len() - 1)]))
+                .collect(),
+            None => vec![*u_prev; hp],
+        };
+        let traj = simulate(&self.set.model, xi0, &u, preview);
+        let plan = Plan {
+            cost: self.cost(&traj, &u, u_prev, 0.0),
+            states: traj.iter().map(|x| std::array::from_fn(|i| x[i])).collect(),
+            inputs: u.iter().map(|x| std::array::from_fn(|i| x[i])).collect(),
+            slack: 0.0,
+            status: PlanStatus::Fallback(why),
+            qp_iterations: 0,
+            sqp_iterations: 0,
+            solve_time: started.elapsed(),
+        };
+        self.previous = Some(plan.clone());
+        plan
+    }
+}
