@@ -1,0 +1,305 @@
+#!/usr/bin/env python3
+"""Time tubesynth's nonlinear MPC step against CasADi + IPOPT on the same NLP.
+
+The cases are written to a temp dir as one JSON file per horizon and mode and given to
+
+    target/release/examples/mpc_timing INPUT.json --reps R
+
+(one JSON line per case: {"name", "median_s", "max_s", "warm_median_s", "cost", "slack",
+"status", "inputs", "states", ...}), once with "mode": "converged" (full SQP: the NLP optimum
+our side finds; the cost is compared) and once with "mode": "rti" (its warm time is shown).
+The peer states the same NLP (37) in CasADi (multiple shooting, states as variables) and solves
+it with IPOPT from zero increments (dv = 0, eps = 0, states from the rollout with u = u_prev):
+  min  sum_{k<Hp} |xi_k - xi_ref|_Q^2 + |u_k|_R^2 + |du_k|_S^2 + lambda eps
+  s.t. xi_{k+1} = Ad xi_k + Bd u_k + Gamma (g(xi_k) + G(r_k)),  u_k = u_prev + sum_{i<=k} du_i,
+       du_k = dv_{k // Hi} (k < Hc, else 0),  u_k in tightened U,  |dv_j| <= rate,  eps >= 0,
+       a_i xi_k - sigma_i eps <= b_i and phi_o(s_k, e_y,k) >= 1 - eps  (k = 1..Hp).
+All data come from sets/gao2014.tube.json (the .ron twin is what our binary reads).
+
+Usage: python3 tools/compare_mpc.py [--no-build] [--quick] [--reps 5] [--ours-reps 21]
+                                    [--json OUT] [--only SUBSTR] [--bin PATH] [--strict-bounds]
+Times: ours = median of --ours-reps cold steps (fresh controller, solver setup included);
+IPOPT = median of --reps solve calls of one nlpsol (its construction is not timed; wall
+time of the call and IPOPT's own t_wall_total). Consistency: the cost of OUR inputs and slack
+under this script's cost must equal our reported cost (relative 1e-9), else a WARNING.
+"""
+
+import os
+
+for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_v, "1")
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+try:
+    import casadi as ca
+except ImportError:
+    sys.exit("casadi is missing: pip install casadi (or pip install -r tools/requirements.txt)")
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+DEFAULT_BIN = os.path.join(ROOT, "target", "release", "examples", "mpc_timing")
+SET_RON, SET_JSON = "sets/gao2014.tube.ron", os.path.join(ROOT, "sets", "gao2014.tube.json")
+Q, R, S, LAMBDA, MAX_OBSTACLES = np.array([0, 0.1, 1, 1, 5, 0.0]), np.ones(3), np.ones(3), 1e4, 2
+CHECK_TOL, COST_TOL = 1e-9, 1e-2  # consistency check; "costs agree" (relative to max(|cost|, 1))
+
+
+class Problem:
+    """The NLP data of a set file, with a NumPy rollout/cost for checks."""
+
+    def __init__(self, path, hp, hc, hi):
+        t = json.load(open(path))
+        m = t["model"]
+        self.ad, self.bd, self.gam = (np.array(m[k]) for k in ("ad", "bd", "gamma"))
+        self.vbar, self.b, self.p = m["v_nominal"], m["b"], m["yaw_inertia"] / (m["mass"] * m["b"])
+        self.c = 2 * m["b"] * m["cornering_stiffness"] / m["yaw_inertia"]
+        self.sa, self.sb = np.array(t["tightened"]["state"]["a"]), np.array(t["tightened"]["state"]["b"])
+        ia, ib = np.array(t["tightened"]["input"]["a"]), np.array(t["tightened"]["input"]["b"])
+        assert np.allclose(ia, np.kron(np.eye(3), [[1.0], [-1.0]])), "input rows: +-u_j <= b"
+        self.u_hi, self.u_lo = ib[0::2], -ib[1::2]
+        self.rate = np.minimum(t["tightened"]["input_rate_hi"], -np.asarray(t["tightened"]["input_rate_lo"]))
+        partner = [next(j for j in range(len(self.sb)) if np.array_equal(self.sa[j], -a)) for a in self.sa]
+        self.sigma = np.maximum(0.5 * (self.sb + self.sb[partner]), 1e-6)  # every row has a partner here
+        self.s_z, self.y_z = t["tube"]["s_z"], t["tube"]["y_z"]
+        self.hp, self.hc, self.hi, self.nb, self.ref = hp, hc, hi, -(-hc // hi), np.array([0, self.vbar, 0, 0, 0, 0.0])
+        # u_k = u_prev + sum_j M[k, j] dv_j, du_k = sum_j D[k, j] dv_j
+        self.D = np.array([[1.0 if k < hc and k // hi == j else 0.0 for j in range(self.nb)] for k in range(hp)])
+        self.M = np.cumsum(self.D, axis=0)
+
+    def g(self, x, lib=np):
+        vy, vx, r, epsi, dv = x[0], x[1], x[2], x[3], x[1] - self.vbar
+        out = [-r * dv, r * vy - self.p * r * r, -self.c * (vy - (self.p + self.b) * r) * dv / (self.vbar * vx),
+               0 * vy, dv * epsi, 0 * vy]
+        return lib.vertcat(*out) if lib is ca else np.array(out)
+
+    def f(self, x, u, r, lib=np):
+        road = np.array([0, 0, 0, -r, 0, 0.0])
+        if lib is ca:
+            return ca.mtimes(ca.DM(self.ad), x) + ca.mtimes(ca.DM(self.bd), u) + ca.mtimes(ca.DM(self.gam), self.g(x, ca) + road)
+        return self.ad @ x + self.bd @ u + self.gam @ (self.g(x) + road)
+
+    def rollout(self, xi0, us, preview):
+        xs = [np.asarray(xi0, float)]
+        for k, u in enumerate(us):  # r_k = 0 past the preview
+            xs.append(self.f(xs[-1], np.asarray(u), preview[k] if k < len(preview) else 0.0))
+        return np.array(xs)
+
+    def cost(self, xi0, u_prev, us, eps, preview):
+        xs, us = self.rollout(xi0, us, preview), np.asarray(us)
+        du = np.diff(np.vstack([u_prev, us]), axis=0)
+        return float(np.sum(Q * (xs[:-1] - self.ref) ** 2) + np.sum(R * us**2) + np.sum(S * du**2) + LAMBDA * eps)
+
+    def in_view(self, xi0, obstacles):  # as our controller: nearest not yet passed
+        v = [o for o in obstacles if o[0] + o[2] + self.s_z >= xi0[5]]
+        return sorted(v, key=lambda o: abs(o[0] - xi0[5]))[:MAX_OBSTACLES]
+
+
+def phi(o, s, ey, sz, yz, lib=np):
+    """(max(|s - s_o| - s_Z, 0)/a_o)^2 + (max(|e_y - y_o| - y_Z, 0)/b_o)^2 (C^1; fmax/fabs in CasADi)."""
+    mx, ab = (ca.fmax, ca.fabs) if lib is ca else (max, abs)
+    return (mx(ab(s - o[0]) - sz, 0) / o[2]) ** 2 + (mx(ab(ey - o[1]) - yz, 0) / o[3]) ** 2
+
+
+def violation(pb, case, us, eps):
+    """Largest violation of the hard and soft rows (with this eps) on the rollout of us."""
+    us, obs = np.asarray(us), pb.in_view(case["xi0"], case.get("obstacles", []))
+    xs = pb.rollout(case["xi0"], us, case.get("preview", []))
+    dv = np.diff(np.vstack([case["u_prev"], us]), axis=0)[:: pb.hi][: pb.nb]
+    v = [np.max(us - pb.u_hi), np.max(pb.u_lo - us), np.max(np.abs(dv) - pb.rate), -eps,
+         np.max(xs[1:] @ pb.sa.T - pb.sb - pb.sigma * eps)]
+    v += [1 - eps - phi(o, x[5], x[4], pb.s_z, pb.y_z) for o in obs for x in xs[1:]]
+    return max(0.0, float(max(v)))
+
+
+def build_ipopt(pb, case, strict=False):
+    """nlpsol over w = (dv (3 nb), eps, x_1..x_Hp), its bounds and the initial guess."""
+    hp, nb = pb.hp, pb.nb
+    xi0, up = np.asarray(case["xi0"], float), np.asarray(case["u_prev"], float)
+    pre = [case.get("preview", [])[k] if k < len(case.get("preview", [])) else 0.0 for k in range(hp)]
+    obs = pb.in_view(xi0, case.get("obstacles", []))
+    dv, eps, X = ca.SX.sym("dv", 3, nb), ca.SX.sym("eps"), ca.SX.sym("x", 6, hp)
+    xs = [ca.DM(xi0)] + [X[:, k] for k in range(hp)]
+    us = [ca.DM(up) + ca.mtimes(dv, ca.DM(pb.M[k])) for k in range(hp)]
+    J, g, lbg, ubg = LAMBDA * eps, [], [], []
+    for k in range(hp):
+        du = us[k] - (us[k - 1] if k else up)
+        J += ca.dot(ca.DM(Q), (xs[k] - pb.ref) ** 2) + ca.dot(ca.DM(R), us[k] ** 2) + ca.dot(ca.DM(S), du ** 2)
+        g += [xs[k + 1] - pb.f(xs[k], us[k], pre[k], lib=ca), us[k]]
+        lbg += [0.0] * 6 + list(pb.u_lo)
+        ubg += [0.0] * 6 + list(pb.u_hi)
+    for k in range(1, hp + 1):
+        g += [ca.mtimes(ca.DM(pb.sa), xs[k]) - ca.DM(pb.sigma) * eps]
+        g += [phi(o, xs[k][5], xs[k][4], pb.s_z, pb.y_z, lib=ca) + eps for o in obs]
+        lbg += [-np.inf] * len(pb.sb) + [1.0] * len(obs)
+        ubg += list(pb.sb) + [np.inf] * len(obs)
+    w = ca.vertcat(ca.vec(dv), eps, ca.vec(X))
+    opts = {"ipopt.print_level": 0, "print_time": False, "record_time": True, "ipopt.sb": "yes", "ipopt.tol": 1e-8,
+            "ipopt.max_iter": 3000}
+    if strict:  # IPOPT relaxes bounds by 1e-8 (relative); with lambda = 1e4 that shows in the cost
+        opts.update({"ipopt.bound_relax_factor": 0.0, "ipopt.honor_original_bounds": "yes"})
+    solver = ca.nlpsol("mpc", "ipopt", {"x": w, "f": J, "g": ca.vertcat(*g)}, opts)
+    rb, inf = np.tile(pb.rate, nb), np.inf * np.ones(6 * hp)
+    lbw, ubw = np.concatenate([-rb, [0.0], -inf]), np.concatenate([rb, [np.inf], inf])
+    w0 = np.concatenate([np.zeros(3 * nb + 1), pb.rollout(xi0, [up] * hp, pre)[1:].ravel()])
+    return solver, {"x0": w0, "lbx": lbw, "ubx": ubw, "lbg": np.array(lbg), "ubg": np.array(ubg)}
+
+
+def run_ipopt(pb, case, reps, strict):
+    t0 = time.perf_counter()
+    solver, kw = build_ipopt(pb, case, strict)
+    setup = time.perf_counter() - t0  # CasADi graph and nlpsol construction, not timed
+    walls, ipopt_walls, evals = [], [], []
+    for _ in range(max(reps, 1)):  # same x0 every time: no warm start
+        t0, sol = time.perf_counter(), solver(**kw)
+        walls.append(time.perf_counter() - t0)
+        ipopt_walls.append((st := solver.stats()).get("t_wall_total", float("nan")))
+        evals.append(sum(v for k, v in st.items() if k.startswith("t_wall_nlp_")))
+    w = np.asarray(sol["x"]).ravel()
+    dv, eps = w[: 3 * pb.nb].reshape(pb.nb, 3), max(float(w[3 * pb.nb]), 0.0)
+    us = np.asarray(case["u_prev"]) + pb.M @ dv
+    return {"ok": True, "median_s": statistics.median(walls), "ipopt_wall_s": statistics.median(ipopt_walls),
+            "eval_wall_s": statistics.median(evals), "setup_s": setup, "status": st["return_status"], "success": bool(st["success"]),
+            "iterations": st["iter_count"], "f": float(sol["f"]), "slack": eps, "inputs": us.tolist(),
+            "cost": pb.cost(case["xi0"], case["u_prev"], us, eps, case.get("preview", [])),
+            "violation": violation(pb, case, us, eps)}
+
+
+def run_ours(binary, path, reps, timeout):
+    """All JSON lines of one run of our binary, by case name (or {"error"})."""
+    if not os.path.exists(binary):
+        return {"error": f"binary missing: {binary}"}
+    try:
+        r = subprocess.run([binary, path, "--reps", str(reps)], capture_output=True, text=True, timeout=timeout, cwd=ROOT)
+    except (subprocess.TimeoutExpired, OSError) as e:
+        return {"error": str(e)}
+    if r.returncode != 0:
+        return {"error": f"exit {r.returncode}: {(r.stderr or r.stdout).strip()[-200:]}"}
+    return {d["name"]: dict(d, ok=True) for d in (json.loads(x) for x in r.stdout.splitlines() if x.startswith("{"))}
+
+
+def make_cases(vbar, quick):
+    centre, zero = [0, vbar, 0, 0, 0, 0.0], [0, 0, 0.0]
+    cases = [("straight", centre, zero, [], 0.0), ("offset", [0.1, 13.5, 0.05, 0.02, 1.0, 0.0], [0, 0.1, 0.0], [], 0.0),
+             ("curve", centre, zero, [], 0.1), ("one_obstacle", centre, zero, [[14, 0.5, 4, 1.5]], 0.0),
+             ("two_obstacles", centre, zero, [[14, 0.5, 4, 1.5], [40, -0.5, 4, 1.5]], 0.0),
+             ("two_near", centre, zero, [[12, 0.6, 4, 1.5], [9, -2.5, 3, 1.0]], 0.0)]
+    groups = [(16, 16, 2, ("straight", "offset", "one_obstacle", "two_near"))] if quick else \
+        [(16, 16, 2, None), (32, 32, 2, ("straight", "one_obstacle"))]
+    out = []
+    for hp, hc, hi, names in groups:
+        for name, xi0, up, obs, pre in cases:
+            if names is None or name in names:
+                out.append({"name": f"{name}_hp{hp}", "hp": hp, "hc": hc, "hi": hi, "xi0": xi0, "u_prev": up,
+                            "obstacles": obs, "preview": [pre] * hp if pre else []})
+    return out
+
+
+def print_table(rows):
+    f = lambda x, s="{:.3g}": "-" if x is None else s.format(x)  # noqa: E731
+    hdr = ["case", "ours ms", "RTI warm ms", "IPOPT ms", "IPOPT t_wall", "IPOPT/ours", "it", "cost ours",
+           "cost IPOPT", "reldiff", "eps ours", "eps IPOPT", "status ours / IPOPT", "check"]
+    table = [hdr]
+    for r in rows:
+        o, ort, p = r["ours"], r["ours_rti"], r["ipopt"]
+        table.append([r["case"], f(1e3 * o["median_s"] if o.get("ok") else None), f(1e3 * ort["warm_median_s"] if ort.get("ok") else None),
+                      f(1e3 * p["median_s"]), f(1e3 * p["ipopt_wall_s"]), f(p["median_s"] / o["median_s"] if o.get("ok") else None),
+                      str(p["iterations"]), f(o.get("cost"), "{:.6g}"), f(p["cost"], "{:.6g}"),
+                      f(r["reldiff"], "{:.1e}"), f(o.get("slack"), "{:.2g}"), f(p["slack"], "{:.2g}"),
+                      f"{o.get('status', 'FAIL')} / {p['status']}", f(r["check"], "{:.0e}")])
+    w = [max(len(row[k]) for row in table) for k in range(len(hdr))]
+    for k, row in enumerate(table):
+        print(" | ".join(x.ljust(w[j]) if j in (0, 12) else x.rjust(w[j]) for j, x in enumerate(row)))
+        if k == 0:
+            print("-+-".join("-" * x for x in w))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--reps", type=int, default=5, help="IPOPT solves per case (median reported)")
+    ap.add_argument("--ours-reps", type=int, default=21, help="repetitions inside our binary")
+    ap.add_argument("--no-build", action="store_true", help="do not run cargo build first")
+    ap.add_argument("--quick", action="store_true", help="four Hp = 16 cases only")
+    ap.add_argument("--json", metavar="OUT", help="write all results to this JSON file")
+    ap.add_argument("--only", metavar="SUBSTR", help="only cases whose name contains SUBSTR")
+    ap.add_argument("--bin", default=DEFAULT_BIN, help="our timing binary")
+    ap.add_argument("--strict-bounds", action="store_true", help="IPOPT bound_relax_factor 0 (default 1e-8)")
+    ap.add_argument("--ours-timeout", type=float, default=300.0, help="give up on our binary after this many s")
+    args = ap.parse_args()
+    t_start = time.perf_counter()
+    if not args.no_build:
+        cmd = ["cargo", "build", "--release", "--example", "mpc_timing"]
+        print("$", " ".join(cmd), flush=True)
+        try:
+            failed = subprocess.run(cmd, cwd=ROOT).returncode != 0
+        except FileNotFoundError:
+            failed = True
+        if failed:
+            print("cargo build failed or not found; continuing with the existing binary (if any)", flush=True)
+    vbar = json.load(open(SET_JSON))["model"]["v_nominal"]
+    cases = [c for c in make_cases(vbar, args.quick) if not args.only or args.only in c["name"]]
+    stamp = lambda: os.stat(args.bin).st_mtime_ns if os.path.exists(args.bin) else None  # noqa: E731
+    ours, stamp0 = {}, stamp()
+    with tempfile.TemporaryDirectory(prefix="mpc_cmp_") as indir:
+        for h in sorted({(c["hp"], c["hc"], c["hi"]) for c in cases}):
+            group = [c for c in cases if (c["hp"], c["hc"], c["hi"]) == h]
+            for mode in ("converged", "rti"):
+                path = os.path.join(indir, f"{mode}_hp{h[0]}.json")
+                with open(path, "w") as fh:
+                    json.dump({"set": SET_RON, "mode": mode, "hp": h[0], "hc": h[1], "hi": h[2], "cases": [
+                        {k: c[k] for k in ("name", "xi0", "u_prev", "obstacles", "preview")} for c in group]}, fh)
+                print(f"[hp {h[0]}] ours ({mode}) ...", flush=True)
+                res = run_ours(args.bin, path, args.ours_reps, args.ours_timeout)
+                for c in group:
+                    ours[(mode, c["name"])] = res.get(c["name"], {"ok": False, "error": res.get("error", "missing")})
+    rows, problems = [], {}
+    for c in cases:
+        pb = problems.setdefault(c["hp"], Problem(SET_JSON, c["hp"], c["hc"], c["hi"]))
+        print(f"[{c['name']}] IPOPT ...", end="", flush=True)
+        p = run_ipopt(pb, c, args.reps, args.strict_bounds)
+        print(f" {p['status']}, {p['iterations']} iterations", flush=True)
+        o, check, reldiff = ours[("converged", c["name"])], None, None
+        if o.get("ok"):  # consistency: our inputs and slack under this script's cost
+            o["cost_here"] = pb.cost(c["xi0"], c["u_prev"], o["inputs"], o["slack"], c["preview"])
+            check, o["violation"] = abs(o["cost_here"] - o["cost"]) / max(abs(o["cost"]), 1.0), violation(pb, c, o["inputs"], o["slack"])
+            o["states_err"] = float(np.max(np.abs(pb.rollout(c["xi0"], o["inputs"], c["preview"]) - np.array(o["states"]))))
+            reldiff = abs(o["cost"] - p["cost"]) / max(abs(o["cost"]), abs(p["cost"]), 1.0)
+        rows.append({"case": c["name"], "input": c, "ours": o, "ours_rti": ours[("rti", c["name"])], "ipopt": p,
+                     "check": check, "reldiff": reldiff})
+    print(f"\ntimes in ms: ours = converged SQP, cold (fresh controller, setup included), median of {args.ours_reps}; "
+          f"RTI warm = one QP on a running controller; IPOPT = solve call / IPOPT's t_wall_total, median of {args.reps}; "
+          f"IPOPT/ours > 1: ours is faster; reldiff = |cost ours - cost IPOPT| / max(|costs|, 1); "
+          f"check = |our cost re-evaluated here - our cost| / max(|cost|, 1)")
+    print_table(rows)
+    for r in rows:
+        o, p = r["ours"], r["ipopt"]
+        if not p["success"]:
+            print(f"WARNING: {r['case']}: IPOPT: {p['status']}")
+        if not o.get("ok"):
+            print(f"WARNING: {r['case']}: our binary failed: {o.get('error')}")
+            continue
+        if r["check"] > CHECK_TOL or o["states_err"] > 1e-9:
+            print(f"WARNING: {r['case']}: our cost re-evaluated here differs by {r['check']:.1e} (states by "
+                  f"{o['states_err']:.1e}): the NLP statements differ")
+        if r["reldiff"] > COST_TOL:
+            better = "ours" if o["cost"] < p["cost"] else "IPOPT"
+            print(f"NOTE: {r['case']}: costs differ by {100 * r['reldiff']:.2g} % ({better} lower; slack ours "
+                  f"{o['slack']:.3g}, IPOPT {p['slack']:.3g}; violation ours {o['violation']:.1e}, IPOPT {p['violation']:.1e})")
+    if stamp() != stamp0:
+        print(f"WARNING: {args.bin} changed during the run (rebuilt?): the two modes may come from two builds")
+    print(f"total run time {time.perf_counter() - t_start:.1f} s")
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump({"reps": args.reps, "ours_reps": args.ours_reps, "strict_bounds": args.strict_bounds,
+                       "results": rows}, fh, indent=1)
+        print(f"wrote {args.json}")
+
+
+if __name__ == "__main__":
+    main()
