@@ -136,7 +136,7 @@ impl Mpc {
                 st,
                 lay,
                 &self.scales,
-                &z,
+                &u,
                 &traj,
                 &u_prev,
                 &obstacles,

@@ -1,14 +1,14 @@
-//! The QP of one SQP iteration in multiple-shooting form, w = (z, x_1, …, x_Hp) with
-//! z = (Δv_0, …, Δv_{nb−1}, ε).
+//! The QP of one SQP iteration in multiple-shooting form,
+//! w = (z, u_0, …, u_{Hp−1}, x_1, …, x_Hp) with z = (Δv_0, …, Δv_{nb−1}, ε).
 //!
-//! u_k = u(t−1) + M_k z, where M_k counts the steps i ≤ min(k, Hc−1) of each block. The
-//! dynamics are linearised along the trajectory ξ̂ simulated from the iterate ẑ:
-//! x_{k+1} = ξ̂_{k+1} + A_k (x_k − ξ̂_k) + Bd M_k (z − ẑ), A_k = Ad + Γ ∂g/∂ξ(ξ̂_k), x_0 = ξ(t),
-//! as equality rows. Keeping the states as variables makes the KKT system sparse (block
-//! banded, plus the 3nb + 1 input columns): eliminating the states by condensing instead
-//! gives a dense constraint block whose LDL fill costs about 20× more per interior-point
-//! iteration. Every entry has a fixed place (explicit zeros included), so the solver is
-//! updated in place.
+//! Equality rows: u_k − u_{k−1} − D_k z = 0 (u_{−1} = u(t−1); D_k picks the block of step k
+//! while k < Hc, else 0), and the dynamics linearised along the trajectory ξ̂ simulated from
+//! the iterate: x_{k+1} − A_k x_k − Bd u_k = ξ̂_{k+1} − A_k ξ̂_k − Bd û_k with
+//! A_k = Ad + Γ ∂g/∂ξ(ξ̂_k) and x_0 = ξ(t). Every row then touches O(1) variables and the KKT
+//! system is block banded, so an interior-point iteration costs O(Hp). Eliminating the
+//! states and inputs (condensing) gives a dense constraint block instead, whose LDL fill
+//! costs far more per iteration than the extra variables. Every entry has a fixed place
+//! (explicit zeros included), so the solver is updated in place.
 
 use super::obstacle::Obstacle;
 use super::settings::MpcSettings;
@@ -26,13 +26,13 @@ pub struct Layout {
     pub nb: usize,
     /// Input variables: 3 nb + 1 (with ε).
     pub nz: usize,
-    /// All variables: nz + 6 Hp.
+    /// All variables: nz + 3 Hp + 6 Hp.
     pub nw: usize,
     /// Tightened state rows per step.
     pub ns: usize,
     /// Obstacle slots.
     pub no: usize,
-    /// Equality rows (dynamics): 6 Hp.
+    /// Equality rows (input recursion and dynamics): 9 Hp.
     pub eq: usize,
     /// Inequality rows.
     pub ineq: usize,
@@ -47,10 +47,10 @@ impl Layout {
             hp,
             nb,
             nz,
-            nw: nz + 6 * hp,
+            nw: nz + 9 * hp,
             ns,
             no,
-            eq: 6 * hp,
+            eq: 9 * hp,
             ineq: hp * (ns + no) + 6 * hp + 6 * nb + 1,
         }
     }
@@ -60,9 +60,14 @@ impl Layout {
         self.nz - 1
     }
 
+    /// Index of input component i of u_k (k = 0..Hp−1) in w.
+    pub fn u(&self, k: usize, i: usize) -> usize {
+        self.nz + 3 * k + i
+    }
+
     /// Index of state component i of x_k (k = 1..Hp) in w.
     pub fn x(&self, k: usize, i: usize) -> usize {
-        self.nz + 6 * (k - 1) + i
+        self.nz + 3 * self.hp + 6 * (k - 1) + i
     }
 }
 
@@ -177,14 +182,15 @@ pub struct QpData {
     pub eq: usize,
 }
 
-/// Assemble the QP linearised at ẑ with trajectory ξ̂ (from [`simulate`]).
+/// Assemble the QP linearised along the inputs û and the trajectory ξ̂ they give
+/// (from [`inputs`] and [`simulate`]).
 #[allow(clippy::too_many_arguments)]
 pub fn assemble(
     set: &TubeSet,
     st: &MpcSettings,
     lay: &Layout,
     scales: &[f64],
-    z_hat: &DVector<f64>,
+    u_hat: &[Input],
     traj: &[State],
     u_prev: &Input,
     obstacles: &[Obstacle],
@@ -203,20 +209,16 @@ pub fn assemble(
             q[lay.x(k, i)] = -2.0 * st.q[i] * reference[i];
         }
     }
-    // inputs: Σ_k (u_prev + M_k z)ᵀ R (u_prev + M_k z) and rates Σ_k Δu_kᵀ S Δu_k
-    for i in 0..3 {
-        for a in 0..nb {
-            for b in a..nb {
-                let mut v: f64 = (0..hp).map(|k| count(st, k, a) * count(st, k, b)).sum();
-                v *= 2.0 * st.r[i];
-                if a == b {
-                    let steps = (((a + 1) * st.hi).min(st.hc) - a * st.hi) as f64;
-                    v += 2.0 * st.s[i] * steps;
-                }
-                p.push(3 * a + i, 3 * b + i, v);
-            }
-            let lin: f64 = (0..hp).map(|k| count(st, k, a)).sum();
-            q[3 * a + i] = 2.0 * st.r[i] * u_prev[i] * lin;
+    // inputs Σ_k u_kᵀ R u_k, and rates Σ_{k<Hc} Δu_kᵀ S Δu_k = Σ_j (steps of block j) Δv_jᵀ S Δv_j
+    for k in 0..hp {
+        for i in 0..3 {
+            p.push(lay.u(k, i), lay.u(k, i), 2.0 * st.r[i]);
+        }
+    }
+    for j in 0..nb {
+        let steps = (((j + 1) * st.hi).min(st.hc) - j * st.hi) as f64;
+        for i in 0..3 {
+            p.push(3 * j + i, 3 * j + i, 2.0 * st.s[i] * steps);
         }
     }
     q[lay.eps()] = st.lambda;
@@ -224,12 +226,23 @@ pub fn assemble(
     let mut a = Triplets::new(rows, lay.nw);
     let mut b = vec![0.0; rows];
     let mut row = 0;
-    // dynamics: x_{k+1} − A_k x_k − Bd M_k z = ξ̂_{k+1} − A_k ξ̂_k − Bd M_k ẑ
+    // input recursion: u_k − u_{k−1} − D_k z = 0 (u_{−1} = u(t−1) moves to the right side)
+    for k in 0..hp {
+        for i in 0..3 {
+            a.push(row + i, lay.u(k, i), 1.0);
+            if k > 0 {
+                a.push(row + i, lay.u(k - 1, i), -1.0);
+            }
+            if k < st.hc {
+                a.push(row + i, 3 * (k / st.hi) + i, -1.0);
+            }
+            b[row + i] = if k == 0 { u_prev[i] } else { 0.0 };
+        }
+        row += 3;
+    }
+    // dynamics: x_{k+1} − A_k x_k − Bd u_k = ξ̂_{k+1} − A_k ξ̂_k − Bd û_k
     for k in 0..hp {
         let jac = m.ad + m.gamma * m.model.jacobian_g(&traj[k]);
-        let mz: Vec<[f64; 3]> = (0..nb)
-            .map(|j| std::array::from_fn(|i| count(st, k, j) * z_hat[3 * j + i]))
-            .collect();
         for i in 0..6 {
             a.push(row + i, lay.x(k + 1, i), 1.0);
             let mut rhs = traj[k + 1][i];
@@ -239,13 +252,10 @@ pub fn assemble(
                     rhs -= jac[(i, c)] * traj[k][c];
                 }
             }
-            for (j, mzj) in mz.iter().enumerate() {
-                for (c, mzjc) in mzj.iter().enumerate() {
-                    let coef = m.bd[(i, c)] * count(st, k, j);
-                    if m.bd[(i, c)] != 0.0 {
-                        a.push(row + i, 3 * j + c, -coef);
-                        rhs -= m.bd[(i, c)] * mzjc;
-                    }
+            for c in 0..3 {
+                if m.bd[(i, c)] != 0.0 {
+                    a.push(row + i, lay.u(k, c), -m.bd[(i, c)]);
+                    rhs -= m.bd[(i, c)] * u_hat[k][c];
                 }
             }
             b[row + i] = rhs;
@@ -291,18 +301,13 @@ pub fn assemble(
             row += 1;
         }
     }
-    // inputs, k = 0..Hp−1: lo ≤ u_prev + M_k z ≤ hi
+    // inputs, k = 0..Hp−1: lo ≤ u_k ≤ hi
     for k in 0..hp {
         for i in 0..3 {
-            for j in 0..nb {
-                let c = count(st, k, j);
-                if c != 0.0 {
-                    a.push(row, 3 * j + i, c);
-                    a.push(row + 1, 3 * j + i, -c);
-                }
-            }
-            b[row] = set.input_hi[i] - u_prev[i];
-            b[row + 1] = u_prev[i] - set.input_lo[i];
+            a.push(row, lay.u(k, i), 1.0);
+            a.push(row + 1, lay.u(k, i), -1.0);
+            b[row] = set.input_hi[i];
+            b[row + 1] = -set.input_lo[i];
             row += 2;
         }
     }
