@@ -252,10 +252,10 @@ pub fn assemble(
                     rhs -= jac[(i, c)] * traj[k][c];
                 }
             }
-            for c in 0..3 {
+            for (c, &uc) in u_hat[k].iter().enumerate() {
                 if m.bd[(i, c)] != 0.0 {
                     a.push(row + i, lay.u(k, c), -m.bd[(i, c)]);
-                    rhs -= m.bd[(i, c)] * u_hat[k][c];
+                    rhs -= m.bd[(i, c)] * uc;
                 }
             }
             b[row + i] = rhs;
