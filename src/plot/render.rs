@@ -2,6 +2,7 @@
 
 use super::figure::{BarPanel, Figure, LinePanel, Panel, Role, SetPanel, ShapeKind};
 use super::PlotError;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -95,14 +96,20 @@ pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
     Ok(svg)
 }
 
-fn sets(area: &DrawingArea<SVGBackend, Shift>, p: &SetPanel) -> Result<(), PlotError> {
-    let xs = range(p.shapes.iter().flat_map(|s| s.points.iter().map(|q| q.0)))?;
-    let ys = range(p.shapes.iter().flat_map(|s| s.points.iter().map(|q| q.1)))?;
-    // room above the sets for the legend, one line per labelled shape
-    let labelled = p.shapes.iter().filter(|s| !s.label.is_empty()).count() as f64;
-    let ys = (ys.0, ys.1 + (0.08 + 0.07 * labelled) * (ys.1 - ys.0));
+type XyChart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A captioned chart on [xs] × [ys] with labelled axes and no minor grid.
+fn xy_chart<'a, 'b>(
+    area: &'a DrawingArea<SVGBackend<'b>, Shift>,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    xs: (f64, f64),
+    ys: (f64, f64),
+) -> Result<XyChart<'a, 'b>, PlotError> {
     let mut chart = ChartBuilder::on(area)
-        .caption(&p.title, (FONT, 17))
+        .caption(title, (FONT, 17))
         .margin(12)
         .x_label_area_size(42)
         .y_label_area_size(64)
@@ -110,13 +117,23 @@ fn sets(area: &DrawingArea<SVGBackend, Shift>, p: &SetPanel) -> Result<(), PlotE
         .map_err(backend)?;
     chart
         .configure_mesh()
-        .x_desc(&p.x_label)
-        .y_desc(&p.y_label)
+        .x_desc(x_label)
+        .y_desc(y_label)
         .label_style((FONT, 13))
         .axis_desc_style((FONT, 15))
         .light_line_style(WHITE.mix(0.0))
         .draw()
         .map_err(backend)?;
+    Ok(chart)
+}
+
+fn sets(area: &DrawingArea<SVGBackend, Shift>, p: &SetPanel) -> Result<(), PlotError> {
+    let xs = range(p.shapes.iter().flat_map(|s| s.points.iter().map(|q| q.0)))?;
+    let ys = range(p.shapes.iter().flat_map(|s| s.points.iter().map(|q| q.1)))?;
+    // room above the sets for the legend, one line per labelled shape
+    let labelled = p.shapes.iter().filter(|s| !s.label.is_empty()).count() as f64;
+    let ys = (ys.0, ys.1 + (0.08 + 0.07 * labelled) * (ys.1 - ys.0));
+    let mut chart = xy_chart(area, &p.title, &p.x_label, &p.y_label, xs, ys)?;
     for s in &p.shapes {
         let c = colour(s.role);
         let mut closed = s.points.clone();
@@ -252,22 +269,7 @@ fn lines(area: &DrawingArea<SVGBackend, Shift>, p: &LinePanel) -> Result<(), Plo
             .flat_map(|s| s.1.iter().map(|q| q.1))
             .chain([0.0]),
     )?;
-    let mut chart = ChartBuilder::on(area)
-        .caption(&p.title, (FONT, 17))
-        .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(64)
-        .build_cartesian_2d(xs.0..xs.1, ys.0..ys.1)
-        .map_err(backend)?;
-    chart
-        .configure_mesh()
-        .x_desc(&p.x_label)
-        .y_desc(&p.y_label)
-        .label_style((FONT, 13))
-        .axis_desc_style((FONT, 15))
-        .light_line_style(WHITE.mix(0.0))
-        .draw()
-        .map_err(backend)?;
+    let mut chart = xy_chart(area, &p.title, &p.x_label, &p.y_label, xs, ys)?;
     for (k, (label, pts)) in p.series.iter().enumerate() {
         let c = colour(Role::Series(k));
         chart
