@@ -26,6 +26,10 @@ fn settings(max_iter: u32) -> DefaultSettings<f64> {
         .verbose(false)
         .presolve_enable(false)
         .input_sparse_dropzeros(false)
+        // measured: iterative refinement of the KKT solves took 60 % of the time of a step
+        // (1.4 of 2.3 ms at Hp = 16) and changed neither the iteration count nor the optimum
+        // (costs against IPOPT agree to the same 5e-7 either way; `tools/compare_mpc.py`)
+        .iterative_refinement_enable(false)
         .max_iter(max_iter)
         .build()
         .expect("valid Clarabel settings")

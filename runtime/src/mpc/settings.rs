@@ -36,7 +36,8 @@ pub struct MpcSettings {
     pub mode: SqpMode,
     /// Most SQP iterations in converged mode.
     pub max_sqp_iterations: usize,
-    /// Convergence: max |Δz| of an SQP step.
+    /// Convergence: max |Δv| of an SQP step (1e-4 of a normalised force changes the optimal
+    /// cost by less than 1e-6 relative in `tools/compare_mpc.py`).
     pub sqp_tol: f64,
     /// Clarabel's iteration limit per QP.
     pub qp_max_iter: u32,
@@ -58,7 +59,7 @@ impl Default for MpcSettings {
             max_obstacles: 2,
             mode: SqpMode::RealTime,
             max_sqp_iterations: 20,
-            sqp_tol: 1e-6,
+            sqp_tol: 1e-4,
             qp_max_iter: 100,
         }
     }
