@@ -454,3 +454,20 @@ fn disturbance_margin_matches_the_linear_scaling_of_the_tube() {
         "bisection {kappa} vs closed form {closed_form}"
     );
 }
+
+#[test]
+fn an_undisturbed_state_is_a_clear_error_not_a_term_limit() {
+    // a zero fixed-point radius (no disturbance reaches the state) has the degenerate tube
+    // {0} there; the closing must refuse it with the reason, not run to its term limit
+    let f = default_file();
+    let d = tubesynth::vehicle::TubeDesign::new(&f).unwrap();
+    let mut sg = tubesynth::tube::SmallGain::new(&d, tubesynth::tube::Mode::Componentwise).unwrap();
+    if let Some(r) = sg.r_star.as_mut() {
+        r[5] = 0.0;
+    }
+    let settings = tubesynth::tube::settings_of(&f);
+    let e = tubesynth::tube::certified_tube(&d, &sg, &settings, std::time::Instant::now())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("s: no disturbance reaches this state"), "{e}");
+}

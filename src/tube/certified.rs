@@ -186,6 +186,15 @@ pub fn certified_tube(
         .r_star
         .as_ref()
         .ok_or_else(|| TubeError::SmallGain(sg.diagnosis()))?;
+    if let Some(j) = (0..r_star.len()).find(|&j| r_star[j] <= 0.0) {
+        // the closing needs a full-dimensional W̃; a state that nothing disturbs has the
+        // degenerate tube {0} in that coordinate, which no Raković closing reaches
+        return Err(TubeError::Input(format!(
+            "{}: no disturbance reaches this state (w_max and the Jacobian bound give it a \
+             tube of width 0); give disturbance component {j} a positive bound",
+            STATE_NAMES[j]
+        )));
+    }
     let r_bar = r_star * (1.0 + settings.epsilon);
     let limits = ClosingLimits {
         max_terms: settings.max_iterations,
