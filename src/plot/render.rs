@@ -96,6 +96,20 @@ pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
     Ok(svg)
 }
 
+/// Tick labels with as many decimals as the axis span needs, and no "−0".
+fn tick(v: f64, span: f64) -> String {
+    let decimals = (1.0 - (span.max(f64::MIN_POSITIVE)).log10().floor()).clamp(0.0, 8.0) as usize;
+    let t = format!("{v:.decimals$}");
+    if t.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        t.trim_start_matches('-').to_string()
+    } else {
+        t
+    }
+}
+
 type XyChart<'a, 'b> =
     ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
@@ -115,8 +129,11 @@ fn xy_chart<'a, 'b>(
         .y_label_area_size(64)
         .build_cartesian_2d(xs.0..xs.1, ys.0..ys.1)
         .map_err(backend)?;
+    let (xspan, yspan) = (xs.1 - xs.0, ys.1 - ys.0);
     chart
         .configure_mesh()
+        .x_label_formatter(&|v| tick(*v, xspan))
+        .y_label_formatter(&|v| tick(*v, yspan))
         .x_desc(x_label)
         .y_desc(y_label)
         .label_style((FONT, 13))
