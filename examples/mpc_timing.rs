@@ -4,9 +4,11 @@
 //! `{"set": "sets/gao2014.tube.ron", "mode": "rti" | "converged", "hp", "hc", "hi",
 //!   "cases": [{"name", "xi0": [6], "u_prev": [3], "obstacles": [[s_o, y_o, a_o, b_o], …],
 //!              "preview": [ψ̇_d per step]}]}`.
-//! Each case is solved R times from a fresh controller (cold, no previous plan) and once more
-//! warm (after one step from the same state). Prints one JSON line per case:
-//! `{"name", "median_s", "max_s", "warm_median_s", "cost", "slack", "status", "qp_iterations",
+//! Each case is solved R times from a fresh controller (cold: setup included, no previous
+//! plan), R times on a built controller from zero increments (`built`: the QP structure
+//! exists, the start is as cold), and R times warm (the previous plan seeds the guess).
+//! Prints one JSON line per case:
+//! `{"name", "median_s", "max_s", "built_median_s", "warm_median_s", "cost", "slack", "status", "qp_iterations",
 //!   "sqp_iterations", "inputs": [[3] × Hp], "states": [[6] × (Hp+1)]}`.
 
 use serde::Deserialize;
@@ -77,9 +79,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             times.push(t.elapsed().as_secs_f64());
             plan = Some(p);
         }
-        // warm: the solver exists and the previous plan seeds the guess
+        // built: the QP structure exists (as in a running controller), but every solve starts
+        // from zero increments like a cold one — the same start IPOPT gets
         let mut mpc = Mpc::new(set.clone(), settings.clone())?;
         mpc.step(&case.xi0, &case.u_prev, &obstacles, &case.preview)?;
+        let mut built = Vec::new();
+        for _ in 0..reps.max(1) {
+            mpc.reset();
+            let t = Instant::now();
+            mpc.step(&case.xi0, &case.u_prev, &obstacles, &case.preview)?;
+            built.push(t.elapsed().as_secs_f64());
+        }
+        // warm: the solver exists and the previous plan seeds the guess
         let mut warm = Vec::new();
         for _ in 0..reps.max(1) {
             let t = Instant::now();
@@ -88,12 +99,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         times.sort_by(f64::total_cmp);
         warm.sort_by(f64::total_cmp);
+        built.sort_by(f64::total_cmp);
         let p = plan.ok_or("no plan")?;
         let out = serde_json::json!({
             "name": case.name,
             "median_s": times[times.len() / 2],
             "max_s": times[times.len() - 1],
             "warm_median_s": warm[warm.len() / 2],
+            "built_median_s": built[built.len() / 2],
             "cost": p.cost,
             "slack": p.slack,
             "status": format!("{:?}", p.status),

@@ -5,7 +5,7 @@ The cases are written to a temp dir as one JSON file per horizon and mode and gi
 
     target/release/examples/mpc_timing INPUT.json --reps R
 
-(one JSON line per case: {"name", "median_s", "max_s", "warm_median_s", "cost", "slack",
+(one JSON line per case: {"name", "median_s", "max_s", "built_median_s", "warm_median_s", "cost", "slack",
 "status", "inputs", "states", ...}), once with "mode": "converged" (full SQP: the NLP optimum
 our side finds; the cost is compared) and once with "mode": "rti" (its warm time is shown).
 The peer states the same NLP (37) in CasADi (multiple shooting, states as variables) and solves
@@ -203,19 +203,23 @@ def make_cases(vbar, quick):
 
 def print_table(rows):
     f = lambda x, s="{:.3g}": "-" if x is None else s.format(x)  # noqa: E731
-    hdr = ["case", "ours ms", "RTI warm ms", "IPOPT ms", "IPOPT t_wall", "IPOPT/ours", "it", "cost ours",
-           "cost IPOPT", "reldiff", "eps ours", "eps IPOPT", "status ours / IPOPT", "check"]
+    hdr = ["case", "ours ms", "ours built ms", "RTI warm ms", "IPOPT ms", "IPOPT t_wall", "IPOPT/ours",
+           "IPOPT/built", "it", "cost ours", "cost IPOPT", "reldiff", "eps ours", "eps IPOPT",
+           "status ours / IPOPT", "check"]
     table = [hdr]
     for r in rows:
         o, ort, p = r["ours"], r["ours_rti"], r["ipopt"]
-        table.append([r["case"], f(1e3 * o["median_s"] if o.get("ok") else None), f(1e3 * ort["warm_median_s"] if ort.get("ok") else None),
+        built = o.get("built_median_s") if o.get("ok") else None
+        table.append([r["case"], f(1e3 * o["median_s"] if o.get("ok") else None), f(1e3 * built if built else None),
+                      f(1e3 * ort["warm_median_s"] if ort.get("ok") else None),
                       f(1e3 * p["median_s"]), f(1e3 * p["ipopt_wall_s"]), f(p["median_s"] / o["median_s"] if o.get("ok") else None),
+                      f(p["median_s"] / built if built else None),
                       str(p["iterations"]), f(o.get("cost"), "{:.6g}"), f(p["cost"], "{:.6g}"),
                       f(r["reldiff"], "{:.1e}"), f(o.get("slack"), "{:.2g}"), f(p["slack"], "{:.2g}"),
                       f"{o.get('status', 'FAIL')} / {p['status']}", f(r["check"], "{:.0e}")])
     w = [max(len(row[k]) for row in table) for k in range(len(hdr))]
     for k, row in enumerate(table):
-        print(" | ".join(x.ljust(w[j]) if j in (0, 12) else x.rjust(w[j]) for j, x in enumerate(row)))
+        print(" | ".join(x.ljust(w[j]) if j in (0, 14) else x.rjust(w[j]) for j, x in enumerate(row)))
         if k == 0:
             print("-+-".join("-" * x for x in w))
 
@@ -273,6 +277,8 @@ def main():
         rows.append({"case": c["name"], "input": c, "ours": o, "ours_rti": ours[("rti", c["name"])], "ipopt": p,
                      "check": check, "reldiff": reldiff})
     print(f"\ntimes in ms: ours = converged SQP, cold (fresh controller, setup included), median of {args.ours_reps}; "
+          f"ours built = the same from zero increments on an already built controller (the QP structure exists, "
+          f"as in a running loop; the start is the one IPOPT gets); "
           f"RTI warm = one QP on a running controller; IPOPT = solve call / IPOPT's t_wall_total, median of {args.reps}; "
           f"IPOPT/ours > 1: ours is faster; reldiff = |cost ours - cost IPOPT| / max(|costs|, 1); "
           f"check = |our cost re-evaluated here - our cost| / max(|cost|, 1)")
