@@ -39,6 +39,9 @@ import time
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from compare_polytope import print_aligned  # noqa: E402
+
 try:
     import casadi as ca
 except ImportError:
@@ -217,11 +220,7 @@ def print_table(rows):
                       str(p["iterations"]), f(o.get("cost"), "{:.6g}"), f(p["cost"], "{:.6g}"),
                       f(r["reldiff"], "{:.1e}"), f(o.get("slack"), "{:.2g}"), f(p["slack"], "{:.2g}"),
                       f"{o.get('status', 'FAIL')} / {p['status']}", f(r["check"], "{:.0e}")])
-    w = [max(len(row[k]) for row in table) for k in range(len(hdr))]
-    for k, row in enumerate(table):
-        print(" | ".join(x.ljust(w[j]) if j in (0, 14) else x.rjust(w[j]) for j, x in enumerate(row)))
-        if k == 0:
-            print("-+-".join("-" * x for x in w))
+    print_aligned(table, left=(0, 14))
 
 
 def main():

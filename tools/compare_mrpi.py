@@ -49,7 +49,7 @@ import numpy as np
 from scipy.spatial import ConvexHull
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from compare_polytope import run_ours  # noqa: E402  (same JSON-line protocol)
+from compare_polytope import print_aligned, run_ours  # noqa: E402  (same JSON-line protocol)
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 DEFAULT_BIN = os.path.join(ROOT, "target", "release", "examples", "mrpi_timing")
@@ -227,11 +227,7 @@ def print_table(rows):
         table.append([r["case"], f"{r['epsilon']:g}", "/".join(str(x["s"]) if x and x.get("ok") else "-" for x in (o, e, i)), fmt_ms(o), fmt_ms(e),
                       fmt_ratio(o, e), fmt_ms(i), fmt_ratio(o, i), rd[0], rd[1],
                       str(e["n_vertices"]) if e and e.get("ok") else "-"])
-    w = [max(len(row[k]) for row in table) for k in range(len(hdr))]
-    for k, row in enumerate(table):
-        print(" | ".join(x.ljust(w[j]) if j == 0 else x.rjust(w[j]) for j, x in enumerate(row)))
-        if k == 0:
-            print("-+-".join("-" * x for x in w))
+    print_aligned(table)
 
 
 def main():

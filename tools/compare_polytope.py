@@ -366,6 +366,15 @@ def same_counts(o, peers):
     return "/".join(out)
 
 
+def print_aligned(table, left=(0,)):
+    """Print rows of strings as columns (the columns in `left` left-aligned), the first row a header."""
+    w = [max(len(row[i]) for row in table) for i in range(len(table[0]))]
+    for k, row in enumerate(table):
+        print(" | ".join(x.ljust(w[i]) if i in left else x.rjust(w[i]) for i, x in enumerate(row)))
+        if k == 0:
+            print("-+-".join("-" * x for x in w))
+
+
 def print_table(rows):
     hdr = ["case", "ours ms", "Qhull ms", "ours/Qhull", "cdd ms", "ours/cdd", "V/F ours", "V/F Qhull", "V/F cdd", "same Q/c", "reps Q/c"]
     table = [hdr]
@@ -387,11 +396,7 @@ def print_table(rows):
                 reps,
             ]
         )
-    w = [max(len(row[i]) for row in table) for i in range(len(hdr))]
-    for k, row in enumerate(table):
-        print(" | ".join(x.ljust(w[i]) if i == 0 else x.rjust(w[i]) for i, x in enumerate(row)))
-        if k == 0:
-            print("-+-".join("-" * x for x in w))
+    print_aligned(table)
 
 
 def main():
