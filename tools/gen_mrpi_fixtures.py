@@ -44,26 +44,7 @@ FORMAT = {"format": "tubesynth-fixture", "version": 1}
 TAIL_REL = 1e-12   # target: tail bound <= TAIL_REL * lower in every direction
 WIDEN = 1e-13      # relative widening of lower/upper for float rounding
 BETA_MARGIN = 1e-9  # added to computed contraction factors (rounding in A^s)
-WARNINGS = []
-
-
-def warn(msg):
-    WARNINGS.append(msg)
-    print("WARNING: " + msg, file=sys.stderr)
-
-
-def mat(x):
-    x = np.asarray(x, dtype=float)
-    assert x.ndim == 2 and np.all(np.isfinite(x))
-    return [[float(v) for v in row] for row in x]
-
-
-def write(path, obj):
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    with open(path, "w") as f:
-        json.dump(obj, f, separators=(",", ":"))
-        f.write("\n")
-    print("wrote %s (%d bytes)" % (path, os.path.getsize(path)))
+from fixture_io import WARNINGS, mat, warn, write  # noqa: E402  (tools/ is on the path)
 
 
 def spectral_radius(a):
