@@ -14,5 +14,6 @@ pub mod cli;
 pub mod io;
 pub mod plot;
 pub mod polytope;
+pub mod sim;
 pub mod tube;
 pub mod vehicle;

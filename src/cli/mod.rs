@@ -9,6 +9,7 @@ mod model;
 mod mrpi;
 mod plot;
 mod poly;
+mod simulate;
 mod synth;
 
 pub use error::CliError;
@@ -40,6 +41,8 @@ pub enum Command {
     Mrpi(mrpi::MrpiArgs),
     /// Re-check a tube set file's certificate and tightened sets from its data alone.
     Verify(synth::VerifyArgs),
+    /// Closed-loop runs of a scenario: Pacejka (or model) plant, robust and nominal MPC.
+    Simulate(simulate::SimulateArgs),
 }
 
 /// Run a parsed command line, writing human output to `out`.
@@ -52,6 +55,7 @@ pub fn run(cli: Cli, out: &mut dyn std::io::Write) -> Result<(), CliError> {
         Some(Command::Verify(args)) => synth::run_verify(args, out),
         Some(Command::Mrpi(args)) => mrpi::run(args, out),
         Some(Command::Plot(args)) => plot::run(args, out),
+        Some(Command::Simulate(args)) => simulate::run(args, out).map(|_| ()),
     }
 }
 

@@ -139,6 +139,32 @@ pub fn summary(s: &Synthesis, out: &mut dyn std::io::Write) -> std::io::Result<(
     Ok(())
 }
 
+/// Synthesise, find the disturbance margin, build the set file and re-check it
+/// independently; `progress` hears what is being done.
+pub fn certified_set(
+    f: &VehicleFile,
+    label: &str,
+    progress: &mut dyn FnMut(String),
+) -> Result<(Synthesis, f64, TubeFile), CliError> {
+    let fail = |e: TubeError| CliError::Vehicle {
+        path: label.to_string(),
+        message: e.to_string(),
+    };
+    let s = synthesize(f).map_err(fail)?;
+    progress("disturbance margin: bisection on κ·W".into());
+    let margin = disturbance_margin(f, &mut |step| {
+        progress(format!("disturbance margin: trial {step}"))
+    })
+    .map_err(fail)?;
+    let tf = to_tube_file(&s, f, margin);
+    // the file is used only after an independent re-check of what it contains
+    verify(&tf).map_err(|e| CliError::Vehicle {
+        path: label.to_string(),
+        message: format!("the set file failed its own verification: {e}"),
+    })?;
+    Ok((s, margin, tf))
+}
+
 /// Run `synth`; returns the RON path written.
 pub fn run(args: SynthArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, CliError> {
     let (label, mut f) = load_vehicle(args.vehicle.as_deref())?;
@@ -149,40 +175,20 @@ pub fn run(args: SynthArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, Cli
     }
     let (ron_path, json_path) = output_paths(&args.output, &f.name);
     writeln!(out, "vehicle {} ({label})", f.name)?;
-    let fail = |e: TubeError| CliError::Vehicle {
-        path: label.clone(),
-        message: e.to_string(),
-    };
     let bar = ProgressBar::new_spinner().with_message("synthesising the tube");
     bar.set_style(
         ProgressStyle::with_template("{spinner} {msg} [{elapsed}]")
             .unwrap_or_else(|_| ProgressStyle::default_spinner()),
     );
     bar.enable_steady_tick(std::time::Duration::from_millis(100));
-    let synthesis = synthesize(&f);
-    let margin = match &synthesis {
-        Ok(_) => {
-            bar.set_message("disturbance margin: bisection on κ·W");
-            disturbance_margin(&f, &mut |step| {
-                bar.set_message(format!("disturbance margin: trial {step}"))
-            })
-        }
-        Err(_) => Ok(0.0),
-    };
+    let built = certified_set(&f, &label, &mut |m| bar.set_message(m));
     bar.finish_and_clear();
-    let s = synthesis.map_err(fail)?;
-    let margin = margin.map_err(fail)?;
+    let (s, margin, tf) = built?;
     summary(&s, out)?;
     writeln!(
         out,
         "disturbance margin κ = {margin:.3}: κ·W_d still gives a certified tube with non-empty tightened sets"
     )?;
-    let tf = to_tube_file(&s, &f, margin);
-    // the file is written only after an independent re-check of what it will contain
-    verify(&tf).map_err(|e| CliError::Vehicle {
-        path: label.clone(),
-        message: format!("the set file failed its own verification: {e}"),
-    })?;
     std::fs::create_dir_all(&args.output)
         .map_err(|e| CliError::Usage(format!("{}: cannot create: {e}", args.output.display())))?;
     for (path, fmt) in [(&ron_path, FileFormat::Ron), (&json_path, FileFormat::Json)] {

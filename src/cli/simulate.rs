@@ -1,0 +1,172 @@
+//! `tubesynth simulate SCENARIO.ron [--set SETFILE] [--trials N] [--controller …] [-o DIR]`.
+
+use super::synth::{certified_set, load_vehicle};
+use super::CliError;
+use crate::io::verify;
+use crate::sim::closed_loop::{Context, Controller};
+use crate::sim::monte_carlo::run_trials;
+use crate::sim::report::{summaries, write_outputs, RunInfo};
+use crate::sim::scenario::{ControllerChoice, PlantChoice};
+use crate::sim::Scenario;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use tubesynth_runtime::schema::{SchemaFile, TubeFile};
+use tubesynth_runtime::TubeSet;
+
+/// Arguments of `tubesynth simulate`.
+#[derive(Debug, clap::Args)]
+pub struct SimulateArgs {
+    /// Scenario file (RON).
+    pub scenario: PathBuf,
+    /// Set file to use instead of the scenario's (default: the scenario's `set`, else a tube
+    /// synthesised from its vehicle file).
+    #[arg(long)]
+    pub set: Option<PathBuf>,
+    /// Trials (default: the scenario's `trials`).
+    #[arg(long)]
+    pub trials: Option<usize>,
+    /// Controllers (default: the scenario's `controller`).
+    #[arg(long, value_enum)]
+    pub controller: Option<ControllerArg>,
+    /// Output directory (default: `out/<scenario name>`).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+}
+
+/// `--controller`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ControllerArg {
+    /// u = ū + K(ξ − ξ̄) on the tightened sets.
+    Robust,
+    /// u = ū on the untightened sets.
+    Nominal,
+    /// Both, on the same realisations.
+    Both,
+}
+
+fn scenario_error(path: &Path, message: impl std::fmt::Display) -> CliError {
+    CliError::Vehicle {
+        path: path.display().to_string(),
+        message: message.to_string(),
+    }
+}
+
+/// The set a scenario runs on, and a label saying where it came from.
+fn load_set(args: &SimulateArgs, sc: &Scenario) -> Result<(TubeSet, String), CliError> {
+    let base = args.scenario.parent().unwrap_or(Path::new("."));
+    let set_path = args
+        .set
+        .clone()
+        .or_else(|| sc.set.as_ref().map(|p| base.join(p)));
+    let tf = match &set_path {
+        Some(p) => {
+            let tf = TubeFile::load(p).map_err(|e| scenario_error(p, e))?;
+            verify(&tf).map_err(|e| scenario_error(p, format!("does not verify: {e}")))?;
+            tf
+        }
+        None => {
+            let vehicle = base.join(&sc.vehicle);
+            let (label, f) = load_vehicle(Some(&vehicle))?;
+            certified_set(&f, &label, &mut |_| {})?.2
+        }
+    };
+    let label = match set_path {
+        Some(p) => p.display().to_string(),
+        None => format!("synthesised from {}", base.join(&sc.vehicle).display()),
+    };
+    let set = TubeSet::from_file(tf).map_err(|e| scenario_error(&args.scenario, e))?;
+    Ok((set, label))
+}
+
+/// Run `simulate`; returns the output directory.
+pub fn run(args: SimulateArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, CliError> {
+    let mut sc = Scenario::load(&args.scenario).map_err(|e| scenario_error(&args.scenario, e))?;
+    if let Some(n) = args.trials {
+        if n == 0 {
+            return Err(CliError::Usage("--trials must be at least 1".into()));
+        }
+        sc.trials = n;
+    }
+    let choice = match args.controller {
+        Some(ControllerArg::Robust) => ControllerChoice::Robust,
+        Some(ControllerArg::Nominal) => ControllerChoice::Nominal,
+        Some(ControllerArg::Both) => ControllerChoice::Both,
+        None => sc.controller,
+    };
+    let controllers: Vec<Controller> = match choice {
+        ControllerChoice::Robust => vec![Controller::Robust],
+        ControllerChoice::Nominal => vec![Controller::Nominal],
+        ControllerChoice::Both => vec![Controller::Nominal, Controller::Robust],
+    };
+    let (set, set_label) = load_set(&args, &sc)?;
+    let dir = args
+        .output
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(&sc.name));
+    let trials = sc.trials;
+    let ctx = Context::new(sc, set).map_err(|e| scenario_error(&args.scenario, e))?;
+    writeln!(
+        out,
+        "scenario {} on {set_label}: {trials} trial(s) × {} controller(s), {} steps of {} s",
+        ctx.scenario.name,
+        controllers.len(),
+        ctx.steps(),
+        ctx.robust_set.ts()
+    )?;
+    let started = Instant::now();
+    let runs = run_trials(&ctx, &controllers, trials, true)
+        .map_err(|e| scenario_error(&args.scenario, e))?;
+    let wall = started.elapsed().as_secs_f64();
+    let s = &ctx.settings;
+    let info = RunInfo {
+        scenario: ctx.scenario.name.clone(),
+        set: set_label,
+        plant: match ctx.scenario.plant {
+            PlantChoice::Pacejka => "Pacejka",
+            PlantChoice::Model => "Model",
+        }
+        .into(),
+        steps_per_run: ctx.steps(),
+        ts: ctx.robust_set.ts(),
+        replan_every: ctx.scenario.replan_every,
+        horizon: [s.hp, s.hc, s.hi],
+        wall_time_s: wall,
+    };
+    let written = write_outputs(&dir, &ctx, &runs, &info).map_err(CliError::Usage)?;
+    writeln!(out, "{} runs in {wall:.1} s", runs.len())?;
+    writeln!(
+        out,
+        "{:<8} {:>6} {:>10} {:>9} {:>13} {:>10} {:>11} {:>13} {:>12} {:>9}",
+        "",
+        "trials",
+        "collisions",
+        "off road",
+        "min clear (m)",
+        "max|e_y|",
+        "in Z",
+        "in Z (guar.)",
+        "solve p99 ms",
+        "fallbacks"
+    )?;
+    for (name, c) in summaries(&runs) {
+        writeln!(
+            out,
+            "{:<8} {:>6} {:>10} {:>9} {:>13} {:>10.3} {:>11.4} {:>13} {:>12.2} {:>9}",
+            name,
+            c.trials,
+            c.collisions,
+            c.road_departures,
+            c.min_clearance.map_or("-".into(), |d| format!("{d:.3}")),
+            c.max_abs_e_y,
+            c.tube_containment,
+            c.guaranteed_containment
+                .map_or("n/a".into(), |g| format!("{g:.4} ({})", c.guaranteed_steps)),
+            c.solve_time_ms.p99,
+            c.fallbacks
+        )?;
+    }
+    for p in &written {
+        writeln!(out, "wrote {}", p.display())?;
+    }
+    Ok(dir)
+}

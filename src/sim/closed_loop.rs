@@ -1,0 +1,475 @@
+//! One closed-loop run: the plant, the MPC re-planning every N tube steps, and the ancillary
+//! law in between (SPEC §11).
+//!
+//! Every tube step k (Ts of the set file): measure ξ_k; on a re-plan step solve (37) from the
+//! re-plan state; take ξ̄_k, ū_k from the plan in effect; apply u_k = ū_k + K(ξ_k − ξ̄_k)
+//! (robust, clipped to U) or u_k = ū_k (nominal); advance the plant by Ts; add w_k.
+//!
+//! The tube guarantee (Proposition 2.5) is: if e_k = ξ_k − ξ̄_k ∈ Z, ξ̄_k ∈ Ξ̄, ū_k ∈ Ū and
+//! w_k ∈ W_d, then e_{k+1} ∈ Z — for the model f_d. A step is *guaranteed* when every step since
+//! the last re-anchoring met those conditions (and the plan in effect had zero slack); on the
+//! model plant every guaranteed step must have e_k ∈ Z, and any that does not is a bug.
+
+use super::clearance::{inside, signed_distance};
+use super::containment::Containment;
+use super::plant::{PacejkaPlant, PlantParams};
+use super::scenario::{Friction, PlantChoice, ReplanFrom, Scenario};
+use super::SimError;
+use nalgebra::DMatrix;
+use tubesynth_runtime::model::{Input, State};
+use tubesynth_runtime::{Mpc, MpcSettings, PlanStatus, TubeSet};
+
+/// A plan's slack at or below this (it is normalised by each row's half-width) counts as zero.
+pub const SLACK_ZERO: f64 = 1e-6;
+
+/// Relative tolerance of the checks ξ̄ ∈ Ξ̄ and ū ∈ Ū (the QP's accuracy is about 1e-8).
+pub const NOMINAL_TOL: f64 = 1e-6;
+
+/// Collisions and clearance are checked this many times per tube step on the Pacejka plant.
+const CHECKS_PER_STEP: usize = 5;
+
+/// A run stops early (and counts as a road departure) when the car is this far off the road
+/// or slower than this: the plant has left every regime the scenario is about.
+const ABORT_E_Y: f64 = 20.0;
+const ABORT_SPEED: f64 = 1.0;
+
+/// Which controller.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Controller {
+    /// u = ū + K(ξ − ξ̄) on the tightened sets.
+    Robust,
+    /// u = ū on the untightened sets, re-planned from the measured state.
+    Nominal,
+}
+
+impl Controller {
+    /// Its name in outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Robust => "robust",
+            Self::Nominal => "nominal",
+        }
+    }
+}
+
+/// The random draws of one trial, shared by both controllers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Realisation {
+    /// w_k in model coordinates (already mapped into W_d).
+    pub w: Vec<[f64; 6]>,
+    /// True μ at step k.
+    pub mu: Vec<f64>,
+}
+
+/// Per-step record of a run.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Trace {
+    /// Time (s).
+    pub t: Vec<f64>,
+    /// Measured ξ_k.
+    pub actual: Vec<[f64; 6]>,
+    /// ξ̄_k of the plan in effect.
+    pub nominal: Vec<[f64; 6]>,
+    /// Applied u_k.
+    pub applied: Vec<[f64; 3]>,
+    /// ū_k.
+    pub planned: Vec<[f64; 3]>,
+    /// The CoG's (s, e_y).
+    pub cog: Vec<(f64, f64)>,
+    /// e_k ∈ Z.
+    pub in_tube: Vec<bool>,
+}
+
+/// Outcome of one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunResult {
+    /// Which controller.
+    pub controller: Controller,
+    /// Trial index.
+    pub trial: usize,
+    /// The CoG entered an obstacle ellipse.
+    pub collision: bool,
+    /// The CoG left the road (the envelope's e_y range), or the run was aborted.
+    pub road_departure: bool,
+    /// Why the run stopped early, if it did.
+    pub aborted: Option<String>,
+    /// Smallest signed CoG distance to any obstacle (m; +∞ without obstacles).
+    pub min_clearance: f64,
+    /// Per obstacle, the smallest signed distance.
+    pub clearances: Vec<f64>,
+    /// max |e_y| of the CoG (m).
+    pub max_abs_e_y: f64,
+    /// Steps simulated.
+    pub steps: usize,
+    /// Steps with e_k ∈ Z.
+    pub contained: usize,
+    /// Guaranteed steps, and how many of them had e_k ∈ Z.
+    pub guaranteed: (usize, usize),
+    /// Steps whose plan had a positive slack.
+    pub positive_slack_steps: usize,
+    /// Re-plans from the measured state because e had left Z (robust, `replan_from: Nominal`).
+    pub reanchors: usize,
+    /// Steps where the ancillary input was clipped to U.
+    pub clipped_steps: usize,
+    /// MPC solve times (ms).
+    pub solve_ms: Vec<f64>,
+    /// Plans that fell back to the shifted previous one.
+    pub fallbacks: usize,
+    /// The CoG path (s, e_y) per step.
+    pub path: Vec<(f64, f64)>,
+    /// The full record (when asked for).
+    pub trace: Option<Trace>,
+}
+
+/// Everything a run needs that does not change between trials.
+pub struct Context {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// The tube set (tightened) for the robust controller.
+    pub robust_set: TubeSet,
+    /// The same set with the untightened constraints and s_Z = y_Z = 0, for the nominal one.
+    pub nominal_set: TubeSet,
+    /// Z.
+    pub containment: Containment,
+    /// The Pacejka plant's parameters.
+    pub plant: PlantParams,
+    /// MPC settings.
+    pub settings: MpcSettings,
+    w_generators: DMatrix<f64>,
+    steps: usize,
+    /// Proposition 2.5 applies: the plant is f_d and every w_k lies in W_d.
+    guarantee_applies: bool,
+}
+
+fn untightened(set: &TubeSet) -> TubeSet {
+    let mut n = set.clone();
+    let c = &set.file.constraints;
+    n.state_a = DMatrix::from_fn(c.state.a.len(), 6, |i, j| c.state.a[i][j]);
+    n.state_b = nalgebra::DVector::from_column_slice(&c.state.b);
+    n.input_lo = set.actuator_lo;
+    n.input_hi = set.actuator_hi;
+    n.s_z = 0.0;
+    n.y_z = 0.0;
+    n
+}
+
+impl Context {
+    /// Prepare a scenario on a set.
+    pub fn new(scenario: Scenario, set: TubeSet) -> Result<Self, SimError> {
+        let settings = scenario.mpc.settings();
+        if scenario.replan_every >= settings.hp {
+            return Err(SimError::Scenario(format!(
+                "replan_every = {} must be below Hp = {}: the plan must cover the steps between re-plans",
+                scenario.replan_every, settings.hp
+            )));
+        }
+        let containment = Containment::new(&set).map_err(SimError::Set)?;
+        let d = &set.file.disturbance;
+        let m = d.generators.first().map_or(0, |r| r.len());
+        let w_generators = DMatrix::from_fn(6, m, |i, j| d.generators[i][j]);
+        let steps = (scenario.duration_s / set.ts()).round() as usize;
+        let params = set.model.model.params;
+        let scale = match scenario.disturbance {
+            super::scenario::Disturbance::None => 0.0,
+            super::scenario::Disturbance::Uniform(f) => f,
+        };
+        let guarantee_applies = scenario.plant == PlantChoice::Model && scale <= 1.0;
+        Ok(Self {
+            guarantee_applies,
+            nominal_set: untightened(&set),
+            plant: PlantParams::sedan(params),
+            robust_set: set,
+            containment,
+            settings,
+            w_generators,
+            steps,
+            scenario,
+        })
+    }
+
+    /// Whether the runs' guaranteed-step counts mean anything: the plant is f_d and the
+    /// disturbance lies in W_d.
+    pub fn guarantee_applies(&self) -> bool {
+        self.guarantee_applies
+    }
+
+    /// Tube steps per run.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// The draws of trial `i` (seed + i).
+    pub fn realisation(&self, trial: usize) -> Realisation {
+        let mut noise = super::noise::Noise::new(self.scenario.seed.wrapping_add(trial as u64));
+        let scale = match self.scenario.disturbance {
+            super::scenario::Disturbance::None => 0.0,
+            super::scenario::Disturbance::Uniform(f) => f,
+        };
+        let m = self.w_generators.ncols();
+        let w = (0..self.steps)
+            .map(|_| {
+                let lambda = nalgebra::DVector::from_fn(m, |_, _| noise.uniform(-1.0, 1.0));
+                let w = &self.w_generators * lambda * scale;
+                std::array::from_fn(|i| w[i])
+            })
+            .collect();
+        let ts = self.robust_set.ts();
+        let nominal_mu = self.robust_set.model.model.params.mu;
+        let mu = match self.scenario.friction {
+            Friction::Nominal => vec![nominal_mu; self.steps],
+            Friction::Constant(mu) => vec![mu; self.steps],
+            Friction::Uniform { lo, hi, period_s } => {
+                let per = ((period_s / ts).round() as usize).max(1);
+                let mut current = 0.0;
+                (0..self.steps)
+                    .map(|k| {
+                        if k % per == 0 {
+                            current = noise.uniform(lo, hi);
+                        }
+                        current
+                    })
+                    .collect()
+            }
+        };
+        Realisation { w, mu }
+    }
+
+    fn in_nominal_sets(&self, xi_bar: &[f64; 6], u_bar: &[f64; 3]) -> bool {
+        let s = &self.robust_set;
+        let states_ok = (0..s.state_b.len()).all(|i| {
+            let v: f64 = (0..6).map(|j| s.state_a[(i, j)] * xi_bar[j]).sum();
+            v <= s.state_b[i] + NOMINAL_TOL * (1.0 + s.state_b[i].abs())
+        });
+        let inputs_ok = (0..3).all(|j| {
+            let tol = NOMINAL_TOL * (1.0 + s.input_hi[j].abs().max(s.input_lo[j].abs()));
+            u_bar[j] >= s.input_lo[j] - tol && u_bar[j] <= s.input_hi[j] + tol
+        });
+        states_ok && inputs_ok
+    }
+
+    /// Run `controller` on trial `trial` with the draws `real`.
+    pub fn run(
+        &self,
+        controller: Controller,
+        trial: usize,
+        real: &Realisation,
+        keep_trace: bool,
+    ) -> Result<RunResult, SimError> {
+        let sc = &self.scenario;
+        let set = match controller {
+            Controller::Robust => &self.robust_set,
+            Controller::Nominal => &self.nominal_set,
+        };
+        let mut mpc = Mpc::new(set.clone(), self.settings.clone()).map_err(SimError::Mpc)?;
+        let ts = set.ts();
+        let xi0 = [
+            0.0,
+            sc.initial.speed,
+            0.0,
+            sc.initial.e_psi,
+            sc.initial.e_y,
+            0.0,
+        ];
+        let mut plant = Plant::new(sc.plant, self.plant, set, &xi0);
+        let road_lo_hi = set.file.vehicle.envelope.e_y;
+        let p_cop = set.model.model.params.p();
+        let mut r = RunResult {
+            controller,
+            trial,
+            collision: false,
+            road_departure: false,
+            aborted: None,
+            min_clearance: f64::INFINITY,
+            clearances: vec![f64::INFINITY; sc.obstacles.len()],
+            max_abs_e_y: 0.0,
+            steps: 0,
+            contained: 0,
+            guaranteed: (0, 0),
+            positive_slack_steps: 0,
+            reanchors: 0,
+            clipped_steps: 0,
+            solve_ms: Vec::new(),
+            fallbacks: 0,
+            path: Vec::with_capacity(self.steps),
+            trace: keep_trace.then(Trace::default),
+        };
+        let check = |r: &mut RunResult, xi: &[f64; 6]| {
+            // the CoG lies p behind the CoP along the body axis
+            let (s, ey) = (xi[5] - p_cop * xi[3].cos(), xi[4] - p_cop * xi[3].sin());
+            for (i, o) in sc.obstacles.iter().enumerate() {
+                r.collision |= inside(o, s, ey);
+                let d = signed_distance(o, s, ey);
+                r.clearances[i] = r.clearances[i].min(d);
+                r.min_clearance = r.min_clearance.min(d);
+            }
+            r.road_departure |= ey < road_lo_hi.0 || ey > road_lo_hi.1;
+            r.max_abs_e_y = r.max_abs_e_y.max(ey.abs());
+            (s, ey)
+        };
+        let mut plan: Option<tubesynth_runtime::Plan> = None;
+        let (mut age, mut u_prev) = (0usize, [0.0; 3]);
+        // only the robust controller on f_d with w ∈ W_d has a guarantee to check
+        let applies = self.guarantee_applies && controller == Controller::Robust;
+        let mut guaranteed = applies;
+        for k in 0..self.steps {
+            let t = k as f64 * ts;
+            let xi = plant.model_state();
+            if !xi.iter().all(|v| v.is_finite()) || xi[1] < ABORT_SPEED || xi[4].abs() > ABORT_E_Y {
+                r.aborted = Some(format!("at t = {t:.2} s the plant state is {xi:?}"));
+                r.road_departure = true;
+                break;
+            }
+            let cog = check(&mut r, &xi);
+            r.path.push(cog);
+            // the error to the plan in effect, before any re-plan
+            let in_tube_before = plan
+                .as_ref()
+                .map(|p| self.contains(&xi, &p.states[age]))
+                .transpose()?;
+            if k % sc.replan_every == 0 {
+                let start = match (controller, sc.replan_from, &plan) {
+                    (Controller::Robust, ReplanFrom::Nominal, Some(p)) => {
+                        if in_tube_before == Some(true) {
+                            p.states[age]
+                        } else {
+                            r.reanchors += 1;
+                            guaranteed = applies; // e = 0 again
+                            xi
+                        }
+                    }
+                    _ => {
+                        guaranteed = applies;
+                        xi
+                    }
+                };
+                let visible: Vec<_> = sc
+                    .obstacles
+                    .iter()
+                    .filter(|o| o.appear_s <= t)
+                    .map(|o| o.obstacle())
+                    .collect();
+                let preview = sc.road.preview(start[5], start[1], ts, self.settings.hp);
+                let p = mpc
+                    .step(&start, &u_prev, &visible, &preview)
+                    .map_err(SimError::Mpc)?;
+                r.solve_ms.push(p.solve_time.as_secs_f64() * 1e3);
+                if matches!(p.status, PlanStatus::Fallback(_)) {
+                    r.fallbacks += 1;
+                }
+                plan = Some(p);
+                age = 0;
+            }
+            let p = plan.as_ref().expect("planned at k = 0");
+            let (xi_bar, u_bar) = (p.states[age], p.inputs[age]);
+            let e_in = self.contains(&xi, &xi_bar)?;
+            r.steps += 1;
+            r.contained += usize::from(e_in);
+            let slack_zero = p.slack <= SLACK_ZERO;
+            r.positive_slack_steps += usize::from(!slack_zero);
+            if guaranteed {
+                r.guaranteed.0 += 1;
+                r.guaranteed.1 += usize::from(e_in);
+            }
+            // the conditions for e_{k+1} ∈ Z
+            guaranteed &= slack_zero && self.in_nominal_sets(&xi_bar, &u_bar);
+            let u = match controller {
+                Controller::Robust => {
+                    let a = set.ancillary(&u_bar, &xi, &xi_bar);
+                    let clipped = a.clipped.iter().any(|c| *c);
+                    r.clipped_steps += usize::from(clipped);
+                    guaranteed &= !clipped;
+                    a.u
+                }
+                Controller::Nominal => {
+                    std::array::from_fn(|j| u_bar[j].clamp(set.actuator_lo[j], set.actuator_hi[j]))
+                }
+            };
+            if let Some(tr) = r.trace.as_mut() {
+                tr.t.push(t);
+                tr.actual.push(xi);
+                tr.nominal.push(xi_bar);
+                tr.applied.push(u);
+                tr.planned.push(u_bar);
+                tr.cog.push(cog);
+                tr.in_tube.push(e_in);
+            }
+            plant.advance(&u, real.mu[k], &sc.road, ts, &mut |xi| {
+                check(&mut r, xi);
+            });
+            plant.disturb(&real.w[k]);
+            u_prev = u_bar;
+            age += 1;
+        }
+        Ok(r)
+    }
+
+    fn contains(&self, xi: &[f64; 6], xi_bar: &[f64; 6]) -> Result<bool, SimError> {
+        let e = std::array::from_fn(|i| xi[i] - xi_bar[i]);
+        self.containment.contains(&e).map_err(SimError::Set)
+    }
+}
+
+/// The plant of a run.
+enum Plant {
+    Pacejka(PacejkaPlant),
+    Model {
+        model: Box<tubesynth_runtime::model::Discrete>,
+        xi: [f64; 6],
+    },
+}
+
+impl Plant {
+    fn new(choice: PlantChoice, params: PlantParams, set: &TubeSet, xi0: &[f64; 6]) -> Self {
+        match choice {
+            PlantChoice::Pacejka => Self::Pacejka(PacejkaPlant::new(params, xi0)),
+            PlantChoice::Model => Self::Model {
+                model: Box::new(set.model.clone()),
+                xi: *xi0,
+            },
+        }
+    }
+
+    fn model_state(&self) -> [f64; 6] {
+        match self {
+            Self::Pacejka(p) => p.model_state(),
+            Self::Model { xi, .. } => *xi,
+        }
+    }
+
+    /// Advance by `ts`, calling `check` on intermediate states (Pacejka) or the end state.
+    fn advance(
+        &mut self,
+        u: &[f64; 3],
+        mu: f64,
+        road: &super::road::Road,
+        ts: f64,
+        check: &mut dyn FnMut(&[f64; 6]),
+    ) {
+        match self {
+            Self::Pacejka(p) => {
+                for _ in 0..CHECKS_PER_STEP {
+                    p.advance(u, mu, road, ts / CHECKS_PER_STEP as f64);
+                    check(&p.model_state());
+                }
+            }
+            Self::Model { model, xi } => {
+                // the road heading rate the model sees: κ(s)·vx_p (SPEC §3)
+                let r = road.curvature_at(xi[5]) * xi[1];
+                let next = model.step(&State::from(*xi), &Input::from(*u), r);
+                *xi = std::array::from_fn(|i| next[i]);
+                check(xi);
+            }
+        }
+    }
+
+    fn disturb(&mut self, w: &[f64; 6]) {
+        match self {
+            Self::Pacejka(p) => p.disturb(w),
+            Self::Model { xi, .. } => {
+                for (x, d) in xi.iter_mut().zip(w) {
+                    *x += d;
+                }
+            }
+        }
+    }
+}

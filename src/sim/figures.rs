@@ -1,0 +1,262 @@
+//! The SVG figures of a run, drawn with [`crate::plot`]: the trajectory with its robust bounds
+//! (the paper's Figures 5, 11, 13), the states against time (Figure 14), the inputs (Figures 6,
+//! 12) and the Monte-Carlo bundles of both controllers (Figures 7–9).
+
+use super::closed_loop::{Context, Controller, RunResult, Trace};
+use crate::plot::{Figure, Panel, Role, SetPanel, Shape, ShapeKind};
+use tubesynth_runtime::model::{INPUT_NAMES, STATE_NAMES, STATE_UNITS};
+
+fn line(label: &str, role: Role, points: Vec<(f64, f64)>) -> Shape {
+    Shape {
+        label: label.to_string(),
+        points,
+        kind: ShapeKind::Line,
+        role,
+    }
+}
+
+fn road_and_obstacles(ctx: &Context, s_range: (f64, f64)) -> Vec<Shape> {
+    let (lo, hi) = ctx.robust_set.file.vehicle.envelope.e_y;
+    let mut v = vec![
+        line(
+            "road edge",
+            Role::Envelope,
+            vec![(s_range.0, hi), (s_range.1, hi)],
+        ),
+        line("", Role::Envelope, vec![(s_range.0, lo), (s_range.1, lo)]),
+    ];
+    for (i, o) in ctx.scenario.obstacles.iter().enumerate() {
+        let points = (0..72)
+            .map(|k| {
+                let t = k as f64 * std::f64::consts::TAU / 72.0;
+                (o.s_o + o.a_o * t.cos(), o.y_o + o.b_o * t.sin())
+            })
+            .collect();
+        v.push(Shape {
+            label: if i == 0 {
+                "obstacle".into()
+            } else {
+                String::new()
+            },
+            points,
+            kind: ShapeKind::Filled,
+            role: Role::Iterate,
+        });
+    }
+    v
+}
+
+fn s_range(paths: &[&[(f64, f64)]]) -> (f64, f64) {
+    let xs = paths.iter().flat_map(|p| p.iter().map(|q| q.0));
+    xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+        (a.min(x), b.max(x))
+    })
+}
+
+/// Half-widths of Z per state (its box hull).
+fn tube_radius(ctx: &Context) -> &[f64] {
+    &ctx.robust_set.file.tube.box_radius
+}
+
+/// Trajectory of trial 0: nominal plan, actual path and ξ̄ ± Z in e_y, per controller.
+pub fn trajectory(ctx: &Context, runs: &[&RunResult]) -> Figure {
+    let mut panels = Vec::new();
+    for r in runs {
+        let Some(tr) = &r.trace else { continue };
+        let nominal: Vec<(f64, f64)> = tr.nominal.iter().map(|x| (x[5], x[4])).collect();
+        let actual: Vec<(f64, f64)> = tr.actual.iter().map(|x| (x[5], x[4])).collect();
+        let mut shapes = road_and_obstacles(ctx, s_range(&[&actual, &nominal]));
+        if r.controller == Controller::Robust {
+            let y = tube_radius(ctx)[4];
+            let up = tr.nominal.iter().map(|x| (x[5], x[4] + y)).collect();
+            let down = tr.nominal.iter().map(|x| (x[5], x[4] - y)).collect();
+            shapes.push(line("robust bounds ē_y ± y_Z", Role::Tube, up));
+            shapes.push(line("", Role::Tube, down));
+        }
+        shapes.push(line("nominal plan ξ̄", Role::Series(2), nominal));
+        shapes.push(line("actual (CoP)", Role::Series(3), actual));
+        panels.push(Panel::Sets(SetPanel {
+            title: format!("{} controller, trial 0", r.controller.name()),
+            x_label: "s (m)".into(),
+            y_label: "e_y (m)".into(),
+            shapes,
+        }));
+    }
+    Figure {
+        title: format!("{}: trajectory", ctx.scenario.name),
+        panels,
+        columns: 1,
+        panel_size: (1100, 380),
+    }
+}
+
+fn time_panel(title: String, unit_label: String, shapes: Vec<Shape>) -> Panel {
+    Panel::Sets(SetPanel {
+        title,
+        x_label: "t (s)".into(),
+        y_label: unit_label,
+        shapes,
+    })
+}
+
+fn series(tr: &Trace, f: impl Fn(usize) -> f64) -> Vec<(f64, f64)> {
+    (0..tr.t.len()).map(|k| (tr.t[k], f(k))).collect()
+}
+
+/// States of the robust run of trial 0 against time: actual, nominal, ξ̄ ± Z and Ξ.
+pub fn states(ctx: &Context, run: &RunResult) -> Option<Figure> {
+    let tr = run.trace.as_ref()?;
+    let env = &ctx.robust_set.file.vehicle.envelope;
+    let bounds = [env.vy_p, env.vx_p, env.yaw_rate, env.e_psi, env.e_y];
+    let z = tube_radius(ctx);
+    let (t0, t1) = (tr.t[0], *tr.t.last()?);
+    let panels = (0..5)
+        .map(|i| {
+            let mut shapes = vec![
+                line(
+                    "Ξ",
+                    Role::Envelope,
+                    vec![(t0, bounds[i].1), (t1, bounds[i].1)],
+                ),
+                line(
+                    "",
+                    Role::Envelope,
+                    vec![(t0, bounds[i].0), (t1, bounds[i].0)],
+                ),
+            ];
+            if run.controller == Controller::Robust {
+                shapes.push(line(
+                    "ξ̄ ± Z",
+                    Role::Tube,
+                    series(tr, |k| tr.nominal[k][i] + z[i]),
+                ));
+                shapes.push(line(
+                    "",
+                    Role::Tube,
+                    series(tr, |k| tr.nominal[k][i] - z[i]),
+                ));
+            }
+            shapes.push(line(
+                "nominal ξ̄",
+                Role::Series(2),
+                series(tr, |k| tr.nominal[k][i]),
+            ));
+            shapes.push(line(
+                "actual ξ",
+                Role::Series(3),
+                series(tr, |k| tr.actual[k][i]),
+            ));
+            time_panel(
+                STATE_NAMES[i].to_string(),
+                format!("{} ({})", STATE_NAMES[i], STATE_UNITS[i]),
+                shapes,
+            )
+        })
+        .collect();
+    Some(Figure {
+        title: format!(
+            "{}: states, {} controller, trial 0",
+            ctx.scenario.name,
+            run.controller.name()
+        ),
+        panels,
+        columns: 2,
+        panel_size: (620, 320),
+    })
+}
+
+/// Inputs of trial 0: applied u and planned ū of each controller, U and Ū.
+pub fn inputs(ctx: &Context, runs: &[&RunResult]) -> Option<Figure> {
+    let set = &ctx.robust_set;
+    let first = runs.iter().find_map(|r| r.trace.as_ref())?;
+    let (t0, t1) = (first.t[0], *first.t.last()?);
+    let panels = (0..3)
+        .map(|j| {
+            let mut shapes = vec![
+                line(
+                    "U",
+                    Role::Envelope,
+                    vec![(t0, set.actuator_hi[j]), (t1, set.actuator_hi[j])],
+                ),
+                line(
+                    "",
+                    Role::Envelope,
+                    vec![(t0, set.actuator_lo[j]), (t1, set.actuator_lo[j])],
+                ),
+                line(
+                    "Ū",
+                    Role::Tightened,
+                    vec![(t0, set.input_hi[j]), (t1, set.input_hi[j])],
+                ),
+                line(
+                    "",
+                    Role::Tightened,
+                    vec![(t0, set.input_lo[j]), (t1, set.input_lo[j])],
+                ),
+            ];
+            for r in runs {
+                let Some(tr) = &r.trace else { continue };
+                let (planned, applied) = match r.controller {
+                    Controller::Robust => (Role::Series(2), Role::Series(3)),
+                    Controller::Nominal => (Role::Series(4), Role::Series(5)),
+                };
+                let name = r.controller.name();
+                if r.controller == Controller::Robust {
+                    shapes.push(line(
+                        &format!("ū ({name})"),
+                        planned,
+                        series(tr, |k| tr.planned[k][j]),
+                    ));
+                }
+                shapes.push(line(
+                    &format!("u applied ({name})"),
+                    applied,
+                    series(tr, |k| tr.applied[k][j]),
+                ));
+            }
+            time_panel(
+                INPUT_NAMES[j].to_string(),
+                format!("{} (-)", INPUT_NAMES[j]),
+                shapes,
+            )
+        })
+        .collect();
+    Some(Figure {
+        title: format!("{}: inputs, trial 0", ctx.scenario.name),
+        panels,
+        columns: 1,
+        panel_size: (1000, 300),
+    })
+}
+
+/// The CoG paths of every trial of both controllers on one pair of axes.
+pub fn bundle(ctx: &Context, runs: &[RunResult]) -> Figure {
+    let paths: Vec<&[(f64, f64)]> = runs.iter().map(|r| r.path.as_slice()).collect();
+    let mut shapes = road_and_obstacles(ctx, s_range(&paths));
+    let mut labelled = [false; 2];
+    for r in runs {
+        let (slot, role) = match r.controller {
+            Controller::Nominal => (0, Role::Series(3)),
+            Controller::Robust => (1, Role::Series(0)),
+        };
+        let label = if labelled[slot] {
+            String::new()
+        } else {
+            labelled[slot] = true;
+            format!("{} controller (CoG)", r.controller.name())
+        };
+        shapes.push(line(&label, role, r.path.clone()));
+    }
+    let n = runs.iter().map(|r| r.trial).max().map_or(0, |m| m + 1);
+    Figure {
+        title: format!("{}: {n} trials per controller", ctx.scenario.name),
+        panels: vec![Panel::Sets(SetPanel {
+            title: "Monte-Carlo bundles".into(),
+            x_label: "s (m)".into(),
+            y_label: "e_y (m)".into(),
+            shapes,
+        })],
+        columns: 1,
+        panel_size: (1100, 420),
+    }
+}

@@ -1,0 +1,168 @@
+//! Trials in parallel (rayon) and the per-controller summary.
+//!
+//! Trial i draws its realisation once (seed + i) and runs every requested controller on it,
+//! so the controllers are compared on identical disturbances and friction.
+
+use super::closed_loop::{Context, Controller, RunResult};
+use super::SimError;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Median, 99th percentile and maximum.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TimeStats {
+    /// Median (ms).
+    pub median: f64,
+    /// 99th percentile, nearest rank (ms).
+    pub p99: f64,
+    /// Maximum (ms).
+    pub max: f64,
+}
+
+impl TimeStats {
+    /// Of a sample (all zero when empty).
+    pub fn of(xs: &[f64]) -> Self {
+        if xs.is_empty() {
+            return Self {
+                median: 0.0,
+                p99: 0.0,
+                max: 0.0,
+            };
+        }
+        let mut v = xs.to_vec();
+        v.sort_by(f64::total_cmp);
+        let n = v.len();
+        let median = if n % 2 == 1 {
+            v[n / 2]
+        } else {
+            0.5 * (v[n / 2 - 1] + v[n / 2])
+        };
+        let rank = ((0.99 * n as f64).ceil() as usize).clamp(1, n);
+        Self {
+            median,
+            p99: v[rank - 1],
+            max: v[n - 1],
+        }
+    }
+}
+
+/// The summary of one controller over all trials (`summary.json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ControllerSummary {
+    /// Trials run.
+    pub trials: usize,
+    /// Trials in which the CoG entered an obstacle ellipse.
+    pub collisions: usize,
+    /// Trials in which the CoG left the road (or the run was aborted).
+    pub road_departures: usize,
+    /// Smallest signed CoG distance to an obstacle over all trials (m).
+    pub min_clearance: Option<f64>,
+    /// Per obstacle, the smallest signed distance over all trials (m).
+    pub min_clearance_per_obstacle: Vec<Option<f64>>,
+    /// Largest |e_y| of the CoG (m).
+    pub max_abs_e_y: f64,
+    /// Fraction of all steps with ξ − ξ̄ ∈ Z (exact membership).
+    pub tube_containment: f64,
+    /// Steps covered by the tube guarantee (robust controller, model plant, w ∈ W_d only).
+    pub guaranteed_steps: usize,
+    /// The fraction of them with ξ − ξ̄ ∈ Z: must be exactly 1 (`None`: no such steps).
+    pub guaranteed_containment: Option<f64>,
+    /// Steps whose plan had a positive slack.
+    pub positive_slack_steps: usize,
+    /// All steps.
+    pub steps: usize,
+    /// Re-anchorings at the measured state after e left Z.
+    pub reanchors: usize,
+    /// Steps with the ancillary input clipped to U.
+    pub clipped_steps: usize,
+    /// MPC solve times.
+    pub solve_time_ms: TimeStats,
+    /// Plans that fell back.
+    pub fallbacks: usize,
+    /// Runs stopped early.
+    pub aborted: usize,
+}
+
+fn frac(a: usize, b: usize) -> f64 {
+    if b == 0 {
+        1.0
+    } else {
+        a as f64 / b as f64
+    }
+}
+
+impl ControllerSummary {
+    /// Of the runs of one controller.
+    pub fn of(runs: &[&RunResult]) -> Self {
+        let finite_min = |xs: &mut dyn Iterator<Item = f64>| {
+            xs.filter(|x| x.is_finite())
+                .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.min(x))))
+        };
+        let n_obs = runs.first().map_or(0, |r| r.clearances.len());
+        let times: Vec<f64> = runs
+            .iter()
+            .flat_map(|r| r.solve_ms.iter().copied())
+            .collect();
+        let steps = runs.iter().map(|r| r.steps).sum();
+        let guaranteed: usize = runs.iter().map(|r| r.guaranteed.0).sum();
+        Self {
+            trials: runs.len(),
+            collisions: runs.iter().filter(|r| r.collision).count(),
+            road_departures: runs.iter().filter(|r| r.road_departure).count(),
+            min_clearance: finite_min(&mut runs.iter().map(|r| r.min_clearance)),
+            min_clearance_per_obstacle: (0..n_obs)
+                .map(|i| finite_min(&mut runs.iter().map(|r| r.clearances[i])))
+                .collect(),
+            max_abs_e_y: runs.iter().map(|r| r.max_abs_e_y).fold(0.0, f64::max),
+            tube_containment: frac(runs.iter().map(|r| r.contained).sum(), steps),
+            guaranteed_steps: guaranteed,
+            guaranteed_containment: (guaranteed > 0)
+                .then(|| frac(runs.iter().map(|r| r.guaranteed.1).sum(), guaranteed)),
+            positive_slack_steps: runs.iter().map(|r| r.positive_slack_steps).sum(),
+            steps,
+            reanchors: runs.iter().map(|r| r.reanchors).sum(),
+            clipped_steps: runs.iter().map(|r| r.clipped_steps).sum(),
+            solve_time_ms: TimeStats::of(&times),
+            fallbacks: runs.iter().map(|r| r.fallbacks).sum(),
+            aborted: runs.iter().filter(|r| r.aborted.is_some()).count(),
+        }
+    }
+}
+
+/// Run `trials` trials of every controller in `controllers`, keeping the full trace of
+/// trial 0. Results are ordered by trial, then controller.
+pub fn run_trials(
+    ctx: &Context,
+    controllers: &[Controller],
+    trials: usize,
+    progress: bool,
+) -> Result<Vec<RunResult>, SimError> {
+    let bar = if progress {
+        let b = ProgressBar::new((trials * controllers.len()) as u64);
+        if let Ok(style) =
+            ProgressStyle::with_template("{bar:30} {pos}/{len} runs, {elapsed} ({eta} left)")
+        {
+            b.set_style(style);
+        }
+        b
+    } else {
+        ProgressBar::hidden()
+    };
+    let per_trial: Result<Vec<Vec<RunResult>>, SimError> = (0..trials)
+        .into_par_iter()
+        .map(|i| {
+            let real = ctx.realisation(i);
+            controllers
+                .iter()
+                .map(|&c| {
+                    let r = ctx.run(c, i, &real, i == 0);
+                    bar.inc(1);
+                    r
+                })
+                .collect()
+        })
+        .collect();
+    bar.finish_and_clear();
+    Ok(per_trial?.into_iter().flatten().collect())
+}

@@ -1,0 +1,130 @@
+//! The outputs of `tubesynth simulate`: `summary.json`, `trials.csv` and the SVG figures, each
+//! written atomically.
+
+use super::closed_loop::{Context, Controller, RunResult};
+use super::figures;
+use super::monte_carlo::ControllerSummary;
+use crate::io::write_atomic;
+use crate::plot::render_svg;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// What ran, for the summary's header.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunInfo {
+    /// Scenario name.
+    pub scenario: String,
+    /// Where the tube came from.
+    pub set: String,
+    /// The plant.
+    pub plant: String,
+    /// Tube steps per run and their length (s).
+    pub steps_per_run: usize,
+    /// Ts.
+    pub ts: f64,
+    /// Re-plan period in tube steps.
+    pub replan_every: usize,
+    /// Hp, Hc, Hi.
+    pub horizon: [usize; 3],
+    /// Wall-clock time of all runs (s).
+    pub wall_time_s: f64,
+}
+
+/// The summary of every controller that ran.
+pub fn summaries(runs: &[RunResult]) -> BTreeMap<&'static str, ControllerSummary> {
+    [Controller::Robust, Controller::Nominal]
+        .into_iter()
+        .filter_map(|c| {
+            let of: Vec<&RunResult> = runs.iter().filter(|r| r.controller == c).collect();
+            (!of.is_empty()).then(|| (c.name(), ControllerSummary::of(&of)))
+        })
+        .collect()
+}
+
+/// `trials.csv`: one row per trial and controller.
+pub fn trials_csv(runs: &[RunResult]) -> String {
+    let mut s = String::from(
+        "trial,controller,collision,road_departure,min_clearance_m,max_abs_e_y_m,tube_containment,\
+         guaranteed_steps,guaranteed_contained,positive_slack_steps,reanchors,clipped_steps,\
+         solve_median_ms,solve_max_ms,fallbacks,aborted\n",
+    );
+    for r in runs {
+        let t = super::monte_carlo::TimeStats::of(&r.solve_ms);
+        let clearance = if r.min_clearance.is_finite() {
+            format!("{:.4}", r.min_clearance)
+        } else {
+            String::new()
+        };
+        s += &format!(
+            "{},{},{},{},{},{:.4},{:.6},{},{},{},{},{},{:.4},{:.4},{},{}\n",
+            r.trial,
+            r.controller.name(),
+            r.collision,
+            r.road_departure,
+            clearance,
+            r.max_abs_e_y,
+            r.contained as f64 / r.steps.max(1) as f64,
+            r.guaranteed.0,
+            r.guaranteed.1,
+            r.positive_slack_steps,
+            r.reanchors,
+            r.clipped_steps,
+            t.median,
+            t.max,
+            r.fallbacks,
+            r.aborted.is_some(),
+        );
+    }
+    s
+}
+
+/// Write everything into `dir`; returns the paths written.
+pub fn write_outputs(
+    dir: &Path,
+    ctx: &Context,
+    runs: &[RunResult],
+    info: &RunInfo,
+) -> Result<Vec<PathBuf>, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let mut files: Vec<(PathBuf, String)> = Vec::new();
+    let mut summary = serde_json::Map::new();
+    summary.insert(
+        "run".into(),
+        serde_json::to_value(info).map_err(|e| e.to_string())?,
+    );
+    for (name, s) in summaries(runs) {
+        summary.insert(
+            name.into(),
+            serde_json::to_value(s).map_err(|e| e.to_string())?,
+        );
+    }
+    let json = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
+    files.push((dir.join("summary.json"), json + "\n"));
+    files.push((dir.join("trials.csv"), trials_csv(runs)));
+    let first: Vec<&RunResult> = runs.iter().filter(|r| r.trace.is_some()).collect();
+    let mut figs = vec![("trajectory.svg", figures::trajectory(ctx, &first))];
+    if let Some(r) = first
+        .iter()
+        .find(|r| r.controller == Controller::Robust)
+        .or(first.first())
+    {
+        if let Some(f) = figures::states(ctx, r) {
+            figs.push(("states.svg", f));
+        }
+    }
+    if let Some(f) = figures::inputs(ctx, &first) {
+        figs.push(("inputs.svg", f));
+    }
+    figs.push(("bundle.svg", figures::bundle(ctx, runs)));
+    for (name, fig) in figs {
+        let svg = render_svg(&fig).map_err(|e| format!("{name}: {e}"))?;
+        files.push((dir.join(name), svg));
+    }
+    let mut written = Vec::new();
+    for (path, text) in files {
+        write_atomic(&path, &text).map_err(|e| format!("{}: {e}", path.display()))?;
+        written.push(path);
+    }
+    Ok(written)
+}

@@ -1,0 +1,323 @@
+//! Scenario files (RON): road, obstacles, start, disturbance, friction, controller, plant and
+//! horizon of one closed-loop experiment. `docs/results.md` documents every key; the shipped
+//! files in `examples/scenarios/` say in comments which choices the paper left open.
+
+use super::road::Road;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use tubesynth_runtime::{MpcSettings, Obstacle, SqpMode};
+
+/// One closed-loop experiment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name (used in outputs).
+    pub name: String,
+    /// Vehicle file, relative to the scenario file; the tube is synthesised from it unless
+    /// `set` (or `--set`) gives a set file.
+    pub vehicle: PathBuf,
+    /// Set file, relative to the scenario file.
+    #[serde(default)]
+    pub set: Option<PathBuf>,
+    /// The road's centre line.
+    #[serde(default = "Road::straight")]
+    pub road: Road,
+    /// Obstacles; each ellipse already includes the car's half-length and half-width.
+    #[serde(default)]
+    pub obstacles: Vec<ScenarioObstacle>,
+    /// Initial state.
+    pub initial: Initial,
+    /// The disturbance added to the plant every tube step.
+    #[serde(default)]
+    pub disturbance: Disturbance,
+    /// The true road friction.
+    #[serde(default)]
+    pub friction: Friction,
+    /// Which controllers to run.
+    #[serde(default)]
+    pub controller: ControllerChoice,
+    /// Which plant.
+    #[serde(default)]
+    pub plant: PlantChoice,
+    /// The MPC re-plans every N tube steps; the ancillary law runs every step.
+    pub replan_every: usize,
+    /// Where the robust controller re-plans from.
+    #[serde(default)]
+    pub replan_from: ReplanFrom,
+    /// Horizon and weights.
+    pub mpc: MpcChoice,
+    /// Simulated time (s).
+    pub duration_s: f64,
+    /// Monte-Carlo trials (`--trials` overrides).
+    #[serde(default = "one")]
+    pub trials: usize,
+    /// Seed of trial 0 (trial i uses seed + i).
+    #[serde(default)]
+    pub seed: u64,
+}
+
+fn one() -> usize {
+    1
+}
+
+/// An obstacle ellipse ((s − s_o)/a_o)² + ((e_y − y_o)/b_o)² ≤ 1 and when it appears.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioObstacle {
+    /// Centre along the road (m).
+    pub s_o: f64,
+    /// Centre offset (m).
+    pub y_o: f64,
+    /// Semi-axis along the road (m).
+    pub a_o: f64,
+    /// Semi-axis across (m).
+    pub b_o: f64,
+    /// The time it becomes visible to the MPC (s).
+    #[serde(default)]
+    pub appear_s: f64,
+}
+
+impl ScenarioObstacle {
+    /// As the MPC sees it.
+    pub fn obstacle(&self) -> Obstacle {
+        Obstacle {
+            s_o: self.s_o,
+            y_o: self.y_o,
+            a_o: self.a_o,
+            b_o: self.b_o,
+        }
+    }
+}
+
+/// Start: on the centre line unless offsets are given, at the given speed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Initial {
+    /// vx_p (m/s).
+    pub speed: f64,
+    /// e_y (m).
+    #[serde(default)]
+    pub e_y: f64,
+    /// e_ψ (rad).
+    #[serde(default)]
+    pub e_psi: f64,
+}
+
+/// The disturbance added to the plant's model-coordinate state after every tube step.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub enum Disturbance {
+    /// None.
+    #[default]
+    None,
+    /// Uniform in the set file's box W scaled by the factor, mapped as the file reads W
+    /// (`Rate`: w_d = Γ w; `PerStep`: w_d = w), so that with factor ≤ 1 it lies in W_d.
+    Uniform(f64),
+}
+
+/// The true friction coefficient.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub enum Friction {
+    /// The vehicle file's μ (what the controller assumes).
+    #[default]
+    Nominal,
+    /// A constant μ.
+    Constant(f64),
+    /// μ uniform in [lo, hi], redrawn every `period_s` (seeded per trial).
+    Uniform {
+        /// Lower end.
+        lo: f64,
+        /// Upper end.
+        hi: f64,
+        /// Redraw period (s).
+        period_s: f64,
+    },
+}
+
+/// Which controllers a run compares.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum ControllerChoice {
+    /// u = ū + K(ξ − ξ̄) on the tightened sets.
+    Robust,
+    /// u = ū on the untightened sets.
+    Nominal,
+    /// Both, on the same realisations.
+    #[default]
+    Both,
+}
+
+/// The plant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum PlantChoice {
+    /// The four-wheel Pacejka plant of [`super::plant`].
+    #[default]
+    Pacejka,
+    /// f_d itself: the model-consistent check of Proposition 2.5.
+    Model,
+}
+
+/// The robust controller's re-plan state (SPEC §11). The nominal controller always re-plans
+/// from the measured state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum ReplanFrom {
+    /// From the nominal state ξ̄_t while ξ(t) − ξ̄_t ∈ Z (tube MPC), from the measured state
+    /// when it has left Z.
+    #[default]
+    Nominal,
+    /// Always from the measured state.
+    Measured,
+}
+
+/// The paper's presets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Preset {
+    /// Table 1 (simulation).
+    #[default]
+    Table1,
+    /// Table 2 (experiment).
+    Table2,
+}
+
+/// The MPC's settings: a preset with overrides.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MpcChoice {
+    /// The preset.
+    #[serde(default)]
+    pub preset: Preset,
+    /// Hp.
+    #[serde(default)]
+    pub hp: Option<usize>,
+    /// Hc.
+    #[serde(default)]
+    pub hc: Option<usize>,
+    /// Hi.
+    #[serde(default)]
+    pub hi: Option<usize>,
+    /// diag(Q).
+    #[serde(default)]
+    pub q: Option<[f64; 6]>,
+    /// Converged SQP instead of one real-time iteration per re-plan.
+    #[serde(default)]
+    pub converged: bool,
+}
+
+impl MpcChoice {
+    /// The runtime settings.
+    pub fn settings(&self) -> MpcSettings {
+        let mut s = match self.preset {
+            Preset::Table1 => MpcSettings::default(),
+            Preset::Table2 => MpcSettings::table2(),
+        };
+        s.hp = self.hp.unwrap_or(s.hp);
+        s.hc = self.hc.unwrap_or(s.hc);
+        s.hi = self.hi.unwrap_or(s.hi);
+        s.q = self.q.unwrap_or(s.q);
+        s.mode = if self.converged {
+            SqpMode::Converged
+        } else {
+            SqpMode::RealTime
+        };
+        s
+    }
+}
+
+/// A scenario that cannot be run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    /// Unreadable or malformed.
+    #[error("{0}")]
+    Parse(String),
+    /// A value out of range.
+    #[error("{field}: {problem}")]
+    Invalid {
+        /// The key.
+        field: String,
+        /// Why.
+        problem: String,
+    },
+}
+
+fn invalid(field: &str, problem: impl Into<String>) -> ScenarioError {
+    ScenarioError::Invalid {
+        field: field.into(),
+        problem: problem.into(),
+    }
+}
+
+impl Scenario {
+    /// Parse RON text.
+    pub fn parse(text: &str) -> Result<Self, ScenarioError> {
+        let s: Scenario = ron::from_str(text).map_err(|e| ScenarioError::Parse(e.to_string()))?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Read a scenario file.
+    pub fn load(path: &Path) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ScenarioError::Parse(format!("cannot read: {e}")))?;
+        Self::parse(&text)
+    }
+
+    /// Every value in range.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        self.road.validate().map_err(|e| invalid("road", e))?;
+        for (i, o) in self.obstacles.iter().enumerate() {
+            let ok = [o.s_o, o.y_o, o.appear_s].iter().all(|x| x.is_finite())
+                && o.a_o.is_finite()
+                && o.b_o.is_finite()
+                && o.a_o > 0.0
+                && o.b_o > 0.0
+                && o.appear_s >= 0.0;
+            if !ok {
+                return Err(invalid(
+                    &format!("obstacles[{i}]"),
+                    "needs finite centre, positive semi-axes and appear_s ≥ 0",
+                ));
+            }
+        }
+        let i = &self.initial;
+        if !(i.speed.is_finite() && i.speed > 1.0 && i.e_y.is_finite() && i.e_psi.is_finite()) {
+            return Err(invalid(
+                "initial",
+                "speed must exceed 1 m/s; offsets finite",
+            ));
+        }
+        if let Disturbance::Uniform(f) = self.disturbance {
+            if !(f.is_finite() && f >= 0.0) {
+                return Err(invalid("disturbance", "the scale must be finite and ≥ 0"));
+            }
+        }
+        match self.friction {
+            Friction::Nominal => {}
+            Friction::Constant(mu) if mu.is_finite() && mu > 0.0 && mu <= 1.5 => {}
+            Friction::Uniform { lo, hi, period_s }
+                if lo.is_finite()
+                    && hi.is_finite()
+                    && 0.0 < lo
+                    && lo <= hi
+                    && hi <= 1.5
+                    && period_s.is_finite()
+                    && period_s > 0.0 => {}
+            f => {
+                return Err(invalid(
+                    "friction",
+                    format!("{f:?}: μ must lie in (0, 1.5]"),
+                ))
+            }
+        }
+        if self.replan_every == 0 {
+            return Err(invalid("replan_every", "must be at least 1"));
+        }
+        if !(self.duration_s.is_finite() && self.duration_s > 0.0 && self.duration_s <= 600.0) {
+            return Err(invalid("duration_s", "must lie in (0, 600] s"));
+        }
+        if self.trials == 0 {
+            return Err(invalid("trials", "must be at least 1"));
+        }
+        self.mpc
+            .settings()
+            .validate()
+            .map_err(|e| invalid("mpc", e.to_string()))
+    }
+}
