@@ -4,6 +4,10 @@
 
 use crate::tube_set::TubeSet;
 
+/// A cut smaller than this (in normalised force) is not reported as clipping: a QP solution
+/// within its tolerance of a bound — ū_j = 1e-10 on a held input with U_j = [0, 0] — is on it.
+pub const CLIP_TOLERANCE: f64 = 1e-8;
+
 /// The applied input and which components were clipped.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AncillaryInput {
@@ -22,7 +26,7 @@ impl TubeSet {
             let fb: f64 = (0..6).map(|i| self.k[(j, i)] * (xi[i] - xi_bar[i])).sum();
             let raw = u_bar[j] + fb;
             u[j] = raw.clamp(self.actuator_lo[j], self.actuator_hi[j]);
-            clipped[j] = u[j] != raw;
+            clipped[j] = (u[j] - raw).abs() > CLIP_TOLERANCE;
         }
         AncillaryInput { u, clipped }
     }

@@ -78,6 +78,10 @@ fn load_set(args: &SimulateArgs, sc: &Scenario) -> Result<(TubeSet, String), Cli
     Ok((set, label))
 }
 
+fn clear(d: Option<f64>) -> String {
+    d.map_or("-".into(), |d| format!("{d:.3}"))
+}
+
 /// Run `simulate`; returns the output directory.
 pub fn run(args: SimulateArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, CliError> {
     let mut sc = Scenario::load(&args.scenario).map_err(|e| scenario_error(&args.scenario, e))?;
@@ -136,12 +140,12 @@ pub fn run(args: SimulateArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, 
     writeln!(out, "{} runs in {wall:.1} s", runs.len())?;
     writeln!(
         out,
-        "{:<8} {:>6} {:>10} {:>9} {:>13} {:>10} {:>11} {:>13} {:>12} {:>9}",
+        "{:<8} {:>6} {:>18} {:>9} {:>19} {:>10} {:>11} {:>13} {:>12} {:>9}",
         "",
         "trials",
-        "collisions",
+        "collisions CoG/CoP",
         "off road",
-        "min clear (m)",
+        "min clear CoG/CoP m",
         "max|e_y|",
         "in Z",
         "in Z (guar.)",
@@ -151,12 +155,12 @@ pub fn run(args: SimulateArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, 
     for (name, c) in summaries(&runs) {
         writeln!(
             out,
-            "{:<8} {:>6} {:>10} {:>9} {:>13} {:>10.3} {:>11.4} {:>13} {:>12.2} {:>9}",
+            "{:<8} {:>6} {:>18} {:>9} {:>19} {:>10.3} {:>11.4} {:>13} {:>12.2} {:>9}",
             name,
             c.trials,
-            c.collisions,
+            format!("{}/{}", c.collisions, c.collisions_cop),
             c.road_departures,
-            c.min_clearance.map_or("-".into(), |d| format!("{d:.3}")),
+            format!("{}/{}", clear(c.min_clearance), clear(c.min_clearance_cop)),
             c.max_abs_e_y,
             c.tube_containment,
             c.guaranteed_containment

@@ -89,6 +89,10 @@ pub struct RunResult {
     pub trial: usize,
     /// The CoG entered an obstacle ellipse.
     pub collision: bool,
+    /// The CoP — the point the model and the MPC's obstacle constraint describe — entered one.
+    pub collision_cop: bool,
+    /// Smallest signed CoP distance to any obstacle (m).
+    pub min_clearance_cop: f64,
     /// The CoG left the road (the envelope's e_y range), or the run was aborted.
     pub road_departure: bool,
     /// Why the run stopped early, if it did.
@@ -103,6 +107,9 @@ pub struct RunResult {
     pub steps: usize,
     /// Steps with e_k ∈ Z.
     pub contained: usize,
+    /// The largest box ratio max_i |e_i|/R_i of the error over the run (see
+    /// [`Containment::box_ratio`]).
+    pub max_box_ratio: f64,
     /// Guaranteed steps, and how many of them had e_k ∈ Z.
     pub guaranteed: (usize, usize),
     /// Steps whose plan had a positive slack.
@@ -277,6 +284,8 @@ impl Context {
             controller,
             trial,
             collision: false,
+            collision_cop: false,
+            min_clearance_cop: f64::INFINITY,
             road_departure: false,
             aborted: None,
             min_clearance: f64::INFINITY,
@@ -284,6 +293,7 @@ impl Context {
             max_abs_e_y: 0.0,
             steps: 0,
             contained: 0,
+            max_box_ratio: 0.0,
             guaranteed: (0, 0),
             positive_slack_steps: 0,
             reanchors: 0,
@@ -301,6 +311,8 @@ impl Context {
                 let d = signed_distance(o, s, ey);
                 r.clearances[i] = r.clearances[i].min(d);
                 r.min_clearance = r.min_clearance.min(d);
+                r.collision_cop |= inside(o, xi[5], xi[4]);
+                r.min_clearance_cop = r.min_clearance_cop.min(signed_distance(o, xi[5], xi[4]));
             }
             r.road_departure |= ey < road_lo_hi.0 || ey > road_lo_hi.1;
             r.max_abs_e_y = r.max_abs_e_y.max(ey.abs());
@@ -362,6 +374,8 @@ impl Context {
             let p = plan.as_ref().expect("planned at k = 0");
             let (xi_bar, u_bar) = (p.states[age], p.inputs[age]);
             let e_in = self.contains(&xi, &xi_bar)?;
+            let e: [f64; 6] = std::array::from_fn(|i| xi[i] - xi_bar[i]);
+            r.max_box_ratio = r.max_box_ratio.max(self.containment.box_ratio(&e));
             r.steps += 1;
             r.contained += usize::from(e_in);
             let slack_zero = p.slack <= SLACK_ZERO;

@@ -73,6 +73,20 @@ impl Containment {
         self.blocks.iter().map(|b| b.inner).collect()
     }
 
+    /// max_i |e_i − c_i| / R_i over every state of every block: how far across Z's box hull
+    /// the error reaches (> 1: outside Z; ≤ 1 is necessary, not sufficient, for e ∈ Z).
+    pub fn box_ratio(&self, e: &[f64; 6]) -> f64 {
+        let mut worst = 0.0f64;
+        for b in &self.blocks {
+            for (i, &s) in b.states.iter().enumerate() {
+                if b.radius[i] > 0.0 {
+                    worst = worst.max((e[s] - b.z.center()[i]).abs() / b.radius[i]);
+                }
+            }
+        }
+        worst
+    }
+
     /// Is the error e = ξ − ξ̄ in Z?
     pub fn contains(&self, e: &[f64; 6]) -> Result<bool, String> {
         for b in &self.blocks {

@@ -54,6 +54,10 @@ pub struct ControllerSummary {
     pub trials: usize,
     /// Trials in which the CoG entered an obstacle ellipse.
     pub collisions: usize,
+    /// Trials in which the CoP (the model's point, which the MPC keeps out) entered one.
+    pub collisions_cop: usize,
+    /// Smallest signed CoP distance to an obstacle (m).
+    pub min_clearance_cop: Option<f64>,
     /// Trials in which the CoG left the road (or the run was aborted).
     pub road_departures: usize,
     /// Smallest signed CoG distance to an obstacle over all trials (m).
@@ -64,6 +68,8 @@ pub struct ControllerSummary {
     pub max_abs_e_y: f64,
     /// Fraction of all steps with ξ − ξ̄ ∈ Z (exact membership).
     pub tube_containment: f64,
+    /// The largest max_i |e_i|/R_i of ξ − ξ̄ over all steps (R: Z's box radii).
+    pub max_box_ratio: f64,
     /// Steps covered by the tube guarantee (robust controller, model plant, w ∈ W_d only).
     pub guaranteed_steps: usize,
     /// The fraction of them with ξ − ξ̄ ∈ Z: must be exactly 1 (`None`: no such steps).
@@ -109,6 +115,8 @@ impl ControllerSummary {
         Self {
             trials: runs.len(),
             collisions: runs.iter().filter(|r| r.collision).count(),
+            collisions_cop: runs.iter().filter(|r| r.collision_cop).count(),
+            min_clearance_cop: finite_min(&mut runs.iter().map(|r| r.min_clearance_cop)),
             road_departures: runs.iter().filter(|r| r.road_departure).count(),
             min_clearance: finite_min(&mut runs.iter().map(|r| r.min_clearance)),
             min_clearance_per_obstacle: (0..n_obs)
@@ -116,6 +124,7 @@ impl ControllerSummary {
                 .collect(),
             max_abs_e_y: runs.iter().map(|r| r.max_abs_e_y).fold(0.0, f64::max),
             tube_containment: frac(runs.iter().map(|r| r.contained).sum(), steps),
+            max_box_ratio: runs.iter().map(|r| r.max_box_ratio).fold(0.0, f64::max),
             guaranteed_steps: guaranteed,
             guaranteed_containment: (guaranteed > 0)
                 .then(|| frac(runs.iter().map(|r| r.guaranteed.1).sum(), guaranteed)),

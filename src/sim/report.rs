@@ -42,27 +42,33 @@ pub fn summaries(runs: &[RunResult]) -> BTreeMap<&'static str, ControllerSummary
         .collect()
 }
 
+fn fmt_clearance(d: f64) -> String {
+    if d.is_finite() {
+        format!("{d:.4}")
+    } else {
+        String::new()
+    }
+}
+
 /// `trials.csv`: one row per trial and controller.
 pub fn trials_csv(runs: &[RunResult]) -> String {
     let mut s = String::from(
-        "trial,controller,collision,road_departure,min_clearance_m,max_abs_e_y_m,tube_containment,\
+        "trial,controller,collision,collision_cop,road_departure,min_clearance_m,min_clearance_cop_m,max_abs_e_y_m,tube_containment,\
          guaranteed_steps,guaranteed_contained,positive_slack_steps,reanchors,clipped_steps,\
          solve_median_ms,solve_max_ms,fallbacks,aborted\n",
     );
     for r in runs {
         let t = super::monte_carlo::TimeStats::of(&r.solve_ms);
-        let clearance = if r.min_clearance.is_finite() {
-            format!("{:.4}", r.min_clearance)
-        } else {
-            String::new()
-        };
+        let clearance = fmt_clearance(r.min_clearance);
         s += &format!(
-            "{},{},{},{},{},{:.4},{:.6},{},{},{},{},{},{:.4},{:.4},{},{}\n",
+            "{},{},{},{},{},{},{},{:.4},{:.6},{},{},{},{},{},{:.4},{:.4},{},{}\n",
             r.trial,
             r.controller.name(),
             r.collision,
+            r.collision_cop,
             r.road_departure,
             clearance,
+            fmt_clearance(r.min_clearance_cop),
             r.max_abs_e_y,
             r.contained as f64 / r.steps.max(1) as f64,
             r.guaranteed.0,
