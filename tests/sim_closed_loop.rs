@@ -8,6 +8,7 @@ use tubesynth::sim::closed_loop::{Context, Controller};
 use tubesynth::sim::monte_carlo::{run_trials, ControllerSummary};
 use tubesynth::sim::scenario::{Disturbance, PlantChoice};
 use tubesynth::sim::Scenario;
+use tubesynth_runtime::SchemaFile;
 use tubesynth_runtime::TubeSet;
 
 fn repo(p: &str) -> PathBuf {
@@ -182,14 +183,16 @@ fn bad_scenarios_fail_in_one_line_and_write_nothing() {
 
 // ---- the long runs of docs/results.md ----
 
-fn full(name: &str, trials: usize) -> (ControllerSummary, Option<ControllerSummary>) {
+/// Robust and nominal summaries of a shipped scenario on its own vehicle's tube.
+fn full(name: &str, trials: usize) -> (ControllerSummary, ControllerSummary) {
     let sc = scenario(name);
-    let base = repo("examples/scenarios");
-    let set = match &sc.set {
-        Some(p) => TubeSet::load(&base.join(p)).unwrap(),
-        None => default_set(),
-    };
-    let ctx = Context::new(sc, set).unwrap();
+    let f = tubesynth::vehicle::VehicleFile::parse(
+        &std::fs::read_to_string(repo("examples/scenarios").join(&sc.vehicle)).unwrap(),
+    )
+    .unwrap();
+    let s = tubesynth::tube::synthesize(&f).unwrap();
+    let tf = tubesynth::io::to_tube_file(&s, &f, 0.0);
+    let ctx = Context::new(sc, TubeSet::from_file(tf).unwrap()).unwrap();
     let runs = run_trials(
         &ctx,
         &[Controller::Robust, Controller::Nominal],
@@ -205,7 +208,7 @@ fn full(name: &str, trials: usize) -> (ControllerSummary, Option<ControllerSumma
                 .collect::<Vec<_>>(),
         )
     };
-    (of(Controller::Robust), Some(of(Controller::Nominal)))
+    (of(Controller::Robust), of(Controller::Nominal))
 }
 
 #[test]
@@ -218,6 +221,31 @@ fn paper_7_1_fifty_trials_robust_never_collides_or_leaves_the_road() {
         (0, 0),
         "{robust:?}"
     );
+    assert_eq!(robust.tube_containment, 1.0, "{robust:?}");
+}
+
+#[test]
+#[ignore = "Monte-Carlo: 20 trials × 2 controllers under random friction"]
+fn paper_7_2_twenty_trials_robust_avoids_and_stays_on_the_road() {
+    let (robust, _) = full("paper_7_2", 20);
+    assert_eq!(
+        (robust.collisions, robust.road_departures),
+        (0, 0),
+        "{robust:?}"
+    );
+}
+
+#[test]
+#[ignore = "the single runs of §8 on snow and ice"]
+fn paper_8_single_runs_robust_avoids_every_obstacle() {
+    for name in ["paper_8_1_50", "paper_8_1_80", "paper_8_2", "paper_8_3"] {
+        let (robust, _) = full(name, 1);
+        assert_eq!(
+            (robust.collisions, robust.road_departures),
+            (0, 0),
+            "{name}: {robust:?}"
+        );
+    }
 }
 
 #[test]

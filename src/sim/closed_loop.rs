@@ -114,6 +114,8 @@ pub struct RunResult {
     pub guaranteed: (usize, usize),
     /// Steps whose plan had a positive slack.
     pub positive_slack_steps: usize,
+    /// The largest slack ε of any plan (a fraction of the violated row's half-width).
+    pub max_slack: f64,
     /// Re-plans from the measured state because e had left Z (robust, `replan_from: Nominal`).
     pub reanchors: usize,
     /// Steps where the ancillary input was clipped to U.
@@ -296,6 +298,7 @@ impl Context {
             max_box_ratio: 0.0,
             guaranteed: (0, 0),
             positive_slack_steps: 0,
+            max_slack: 0.0,
             reanchors: 0,
             clipped_steps: 0,
             solve_ms: Vec::new(),
@@ -380,6 +383,7 @@ impl Context {
             r.contained += usize::from(e_in);
             let slack_zero = p.slack <= SLACK_ZERO;
             r.positive_slack_steps += usize::from(!slack_zero);
+            r.max_slack = r.max_slack.max(p.slack);
             if guaranteed {
                 r.guaranteed.0 += 1;
                 r.guaranteed.1 += usize::from(e_in);

@@ -76,6 +76,8 @@ pub struct ControllerSummary {
     pub guaranteed_containment: Option<f64>,
     /// Steps whose plan had a positive slack.
     pub positive_slack_steps: usize,
+    /// The largest slack of any plan (a fraction of the violated row's half-width).
+    pub max_slack: f64,
     /// All steps.
     pub steps: usize,
     /// Re-anchorings at the measured state after e left Z.
@@ -129,6 +131,7 @@ impl ControllerSummary {
             guaranteed_containment: (guaranteed > 0)
                 .then(|| frac(runs.iter().map(|r| r.guaranteed.1).sum(), guaranteed)),
             positive_slack_steps: runs.iter().map(|r| r.positive_slack_steps).sum(),
+            max_slack: runs.iter().map(|r| r.max_slack).fold(0.0, f64::max),
             steps,
             reanchors: runs.iter().map(|r| r.reanchors).sum(),
             clipped_steps: runs.iter().map(|r| r.clipped_steps).sum(),
