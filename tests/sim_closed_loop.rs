@@ -8,7 +8,6 @@ use tubesynth::sim::closed_loop::{Context, Controller};
 use tubesynth::sim::monte_carlo::{run_trials, ControllerSummary};
 use tubesynth::sim::scenario::{Disturbance, PlantChoice};
 use tubesynth::sim::Scenario;
-use tubesynth_runtime::SchemaFile;
 use tubesynth_runtime::TubeSet;
 
 fn repo(p: &str) -> PathBuf {
