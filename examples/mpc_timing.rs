@@ -2,6 +2,7 @@
 //!
 //! Usage: `mpc_timing INPUT.json [--reps R]` with INPUT
 //! `{"set": "sets/gao2014.tube.ron", "mode": "rti" | "converged", "hp", "hc", "hi",
+//!   "solver": "clarabel" (default) | "dual_active_set",
 //!   "cases": [{"name", "xi0": [6], "u_prev": [3], "obstacles": [[s_o, y_o, a_o, b_o], …],
 //!              "preview": [ψ̇_d per step]}]}`.
 //! Each case is solved R times from a fresh controller (cold: setup included, no previous
@@ -13,7 +14,7 @@
 
 use serde::Deserialize;
 use std::time::Instant;
-use tubesynth_runtime::{Mpc, MpcSettings, Obstacle, SqpMode, TubeSet};
+use tubesynth_runtime::{Mpc, MpcSettings, Obstacle, QpSolver, SqpMode, TubeSet};
 
 #[derive(Deserialize)]
 struct Case {
@@ -33,6 +34,9 @@ struct Input {
     hp: usize,
     hc: usize,
     hi: usize,
+    /// `"clarabel"` (default) or `"dual_active_set"`.
+    #[serde(default)]
+    solver: String,
     cases: Vec<Case>,
 }
 
@@ -56,6 +60,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             SqpMode::Converged
         } else {
             SqpMode::RealTime
+        },
+        qp_solver: match input.solver.as_str() {
+            "" | "clarabel" => QpSolver::Clarabel,
+            "dual_active_set" => QpSolver::DualActiveSet,
+            other => return Err(format!("unknown solver {other:?}").into()),
         },
         ..MpcSettings::default()
     };

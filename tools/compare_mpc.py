@@ -7,7 +7,9 @@ The cases are written to a temp dir as one JSON file per horizon and mode and gi
 
 (one JSON line per case: {"name", "median_s", "max_s", "built_median_s", "warm_median_s", "cost", "slack",
 "status", "inputs", "states", ...}), once with "mode": "converged" (full SQP: the NLP optimum
-our side finds; the cost is compared) and once with "mode": "rti" (its warm time is shown).
+our side finds; the cost is compared) and once with "mode": "rti" (its warm time is shown),
+for each of our two QP solvers ("solver": "clarabel", the sparse interior-point default, and
+"dual_active_set", the condensed Goldfarb-Idnani solver).
 The peer states the same NLP (37) in CasADi (multiple shooting, states as variables) and solves
 it with IPOPT from zero increments (dv = 0, eps = 0, states from the rollout with u = u_prev):
   min  sum_{k<Hp} |xi_k - xi_ref|_Q^2 + |u_k|_R^2 + |du_k|_S^2 + lambda eps
@@ -18,6 +20,7 @@ All data come from sets/gao2014.tube.json (the .ron twin is what our binary read
 
 Usage: python3 tools/compare_mpc.py [--no-build] [--quick] [--reps 5] [--ours-reps 21]
                                     [--json OUT] [--only SUBSTR] [--bin PATH] [--strict-bounds]
+                                    [--solver clarabel|dual_active_set|both]
 Times: ours = median of --ours-reps cold steps (fresh controller, solver setup included);
 IPOPT = median of --reps solve calls of one nlpsol (its construction is not timed; wall
 time of the call and IPOPT's own t_wall_total). Consistency: the cost of OUR inputs and slack
@@ -204,16 +207,18 @@ def make_cases(vbar, quick):
     return out
 
 
-def print_table(rows):
+def print_table(rows, solver):
     f = lambda x, s="{:.3g}": "-" if x is None else s.format(x)  # noqa: E731
+    print(f"\n-- ours with solver = {solver}")
     hdr = ["case", "ours ms", "ours built ms", "RTI warm ms", "IPOPT ms", "IPOPT t_wall", "IPOPT/ours",
            "IPOPT/built", "it", "cost ours", "cost IPOPT", "reldiff", "eps ours", "eps IPOPT",
            "status ours / IPOPT", "check"]
     table = [hdr]
-    for r in rows:
-        o, ort, p = r["ours"], r["ours_rti"], r["ipopt"]
+    for row in rows:
+        r = row["by_solver"][solver]
+        o, ort, p = r["ours"], r["ours_rti"], row["ipopt"]
         built = o.get("built_median_s") if o.get("ok") else None
-        table.append([r["case"], f(1e3 * o["median_s"] if o.get("ok") else None), f(1e3 * built if built else None),
+        table.append([row["case"], f(1e3 * o["median_s"] if o.get("ok") else None), f(1e3 * built if built else None),
                       f(1e3 * ort["warm_median_s"] if ort.get("ok") else None),
                       f(1e3 * p["median_s"]), f(1e3 * p["ipopt_wall_s"]), f(p["median_s"] / o["median_s"] if o.get("ok") else None),
                       f(p["median_s"] / built if built else None),
@@ -234,6 +239,8 @@ def main():
     ap.add_argument("--bin", default=DEFAULT_BIN, help="our timing binary")
     ap.add_argument("--strict-bounds", action="store_true", help="IPOPT bound_relax_factor 0 (default 1e-8)")
     ap.add_argument("--ours-timeout", type=float, default=300.0, help="give up on our binary after this many s")
+    ap.add_argument("--solver", choices=("clarabel", "dual_active_set", "both"), default="both",
+                    help="which of our QP solvers to time (default both)")
     args = ap.parse_args()
     t_start = time.perf_counter()
     if not args.no_build:
@@ -249,53 +256,63 @@ def main():
     cases = [c for c in make_cases(vbar, args.quick) if not args.only or args.only in c["name"]]
     stamp = lambda: os.stat(args.bin).st_mtime_ns if os.path.exists(args.bin) else None  # noqa: E731
     ours, stamp0 = {}, stamp()
+    solvers = ("clarabel", "dual_active_set") if args.solver == "both" else (args.solver,)
     with tempfile.TemporaryDirectory(prefix="mpc_cmp_") as indir:
         for h in sorted({(c["hp"], c["hc"], c["hi"]) for c in cases}):
             group = [c for c in cases if (c["hp"], c["hc"], c["hi"]) == h]
-            for mode in ("converged", "rti"):
-                path = os.path.join(indir, f"{mode}_hp{h[0]}.json")
-                with open(path, "w") as fh:
-                    json.dump({"set": SET_RON, "mode": mode, "hp": h[0], "hc": h[1], "hi": h[2], "cases": [
-                        {k: c[k] for k in ("name", "xi0", "u_prev", "obstacles", "preview")} for c in group]}, fh)
-                print(f"[hp {h[0]}] ours ({mode}) ...", flush=True)
-                res = run_ours(args.bin, path, args.ours_reps, args.ours_timeout)
-                for c in group:
-                    ours[(mode, c["name"])] = res.get(c["name"], {"ok": False, "error": res.get("error", "missing")})
+            for solver in solvers:
+                for mode in ("converged", "rti"):
+                    path = os.path.join(indir, f"{solver}_{mode}_hp{h[0]}.json")
+                    with open(path, "w") as fh:
+                        json.dump({"set": SET_RON, "mode": mode, "hp": h[0], "hc": h[1], "hi": h[2], "solver": solver,
+                                   "cases": [{k: c[k] for k in ("name", "xi0", "u_prev", "obstacles", "preview")}
+                                             for c in group]}, fh)
+                    print(f"[hp {h[0]}] ours ({solver}, {mode}) ...", flush=True)
+                    res = run_ours(args.bin, path, args.ours_reps, args.ours_timeout)
+                    for c in group:
+                        ours[(solver, mode, c["name"])] = res.get(c["name"], {"ok": False, "error": res.get("error", "missing")})
     rows, problems = [], {}
     for c in cases:
         pb = problems.setdefault(c["hp"], Problem(SET_JSON, c["hp"], c["hc"], c["hi"]))
         print(f"[{c['name']}] IPOPT ...", end="", flush=True)
         p = run_ipopt(pb, c, args.reps, args.strict_bounds)
         print(f" {p['status']}, {p['iterations']} iterations", flush=True)
-        o, check, reldiff = ours[("converged", c["name"])], None, None
-        if o.get("ok"):  # consistency: our inputs and slack under this script's cost
-            o["cost_here"] = pb.cost(c["xi0"], c["u_prev"], o["inputs"], o["slack"], c["preview"])
-            check, o["violation"] = abs(o["cost_here"] - o["cost"]) / max(abs(o["cost"]), 1.0), violation(pb, c, o["inputs"], o["slack"])
-            o["states_err"] = float(np.max(np.abs(pb.rollout(c["xi0"], o["inputs"], c["preview"]) - np.array(o["states"]))))
-            reldiff = abs(o["cost"] - p["cost"]) / max(abs(o["cost"]), abs(p["cost"]), 1.0)
-        rows.append({"case": c["name"], "input": c, "ours": o, "ours_rti": ours[("rti", c["name"])], "ipopt": p,
-                     "check": check, "reldiff": reldiff})
+        by_solver = {}
+        for solver in solvers:
+            o, check, reldiff = ours[(solver, "converged", c["name"])], None, None
+            if o.get("ok"):  # consistency: our inputs and slack under this script's cost
+                o["cost_here"] = pb.cost(c["xi0"], c["u_prev"], o["inputs"], o["slack"], c["preview"])
+                check = abs(o["cost_here"] - o["cost"]) / max(abs(o["cost"]), 1.0)
+                o["violation"] = violation(pb, c, o["inputs"], o["slack"])
+                o["states_err"] = float(np.max(np.abs(pb.rollout(c["xi0"], o["inputs"], c["preview"]) - np.array(o["states"]))))
+                reldiff = abs(o["cost"] - p["cost"]) / max(abs(o["cost"]), abs(p["cost"]), 1.0)
+            by_solver[solver] = {"ours": o, "ours_rti": ours[(solver, "rti", c["name"])], "check": check, "reldiff": reldiff}
+        rows.append({"case": c["name"], "input": c, "ipopt": p, "by_solver": by_solver})
     print(f"\ntimes in ms: ours = converged SQP, cold (fresh controller, setup included), median of {args.ours_reps}; "
           f"ours built = the same from zero increments on an already built controller (the QP structure exists, "
           f"as in a running loop; the start is the one IPOPT gets); "
           f"RTI warm = one QP on a running controller; IPOPT = solve call / IPOPT's t_wall_total, median of {args.reps}; "
           f"IPOPT/ours > 1: ours is faster; reldiff = |cost ours - cost IPOPT| / max(|costs|, 1); "
           f"check = |our cost re-evaluated here - our cost| / max(|cost|, 1)")
-    print_table(rows)
-    for r in rows:
-        o, p = r["ours"], r["ipopt"]
+    for solver in solvers:
+        print_table(rows, solver)
+    for row in rows:
+        p = row["ipopt"]
         if not p["success"]:
-            print(f"WARNING: {r['case']}: IPOPT: {p['status']}")
-        if not o.get("ok"):
-            print(f"WARNING: {r['case']}: our binary failed: {o.get('error')}")
-            continue
-        if r["check"] > CHECK_TOL or o["states_err"] > 1e-9:
-            print(f"WARNING: {r['case']}: our cost re-evaluated here differs by {r['check']:.1e} (states by "
-                  f"{o['states_err']:.1e}): the NLP statements differ")
-        if r["reldiff"] > COST_TOL:
-            better = "ours" if o["cost"] < p["cost"] else "IPOPT"
-            print(f"NOTE: {r['case']}: costs differ by {100 * r['reldiff']:.2g} % ({better} lower; slack ours "
-                  f"{o['slack']:.3g}, IPOPT {p['slack']:.3g}; violation ours {o['violation']:.1e}, IPOPT {p['violation']:.1e})")
+            print(f"WARNING: {row['case']}: IPOPT: {p['status']}")
+        for solver, r in row["by_solver"].items():
+            o, name = r["ours"], f"{row['case']} ({solver})"
+            if not o.get("ok"):
+                print(f"WARNING: {name}: our binary failed: {o.get('error')}")
+                continue
+            if r["check"] > CHECK_TOL or o["states_err"] > 1e-9:
+                print(f"WARNING: {name}: our cost re-evaluated here differs by {r['check']:.1e} (states by "
+                      f"{o['states_err']:.1e}): the NLP statements differ")
+            if r["reldiff"] > COST_TOL:
+                better = "ours" if o["cost"] < p["cost"] else "IPOPT"
+                print(f"NOTE: {name}: costs differ by {100 * r['reldiff']:.2g} % ({better} lower; slack ours "
+                      f"{o['slack']:.3g}, IPOPT {p['slack']:.3g}; violation ours {o['violation']:.1e}, "
+                      f"IPOPT {p['violation']:.1e})")
     if stamp() != stamp0:
         print(f"WARNING: {args.bin} changed during the run (rebuilt?): the two modes may come from two builds")
     print(f"total run time {time.perf_counter() - t_start:.1f} s")

@@ -1,12 +1,14 @@
 //! One MPC step on the shipped set (Hp = 16 and 32, two obstacles in view), in real-time-
-//! iteration mode and converged, warm (the controller persists between steps, as in a loop).
-//! Also the max over 200 consecutive RTI steps, printed, since criterion reports medians.
+//! iteration mode and converged, warm (the controller persists between steps, as in a loop),
+//! with each QP solver: Clarabel (sparse interior point, the default) and the dual active-set
+//! method on the condensed QP. Also the max over 200 consecutive RTI steps of each, printed,
+//! since criterion reports medians.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::path::PathBuf;
 use std::time::Instant;
-use tubesynth_runtime::{Mpc, MpcSettings, Obstacle, SqpMode, TubeSet};
+use tubesynth_runtime::{Mpc, MpcSettings, Obstacle, QpSolver, SqpMode, TubeSet};
 
 fn bench(c: &mut Criterion) {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../sets/gao2014.tube.ron");
@@ -26,47 +28,84 @@ fn bench(c: &mut Criterion) {
             b_o: 1.5,
         },
     ];
-    for (hp, mode, name) in [
-        (16, SqpMode::RealTime, "mpc_step_rti_hp16_two_obstacles"),
-        (
-            16,
-            SqpMode::Converged,
-            "mpc_step_converged_hp16_two_obstacles",
-        ),
-        (32, SqpMode::RealTime, "mpc_step_rti_hp32_two_obstacles"),
-    ] {
+    let solvers = [
+        (QpSolver::Clarabel, "clarabel"),
+        (QpSolver::DualActiveSet, "das"),
+    ];
+    for (solver, tag) in solvers {
+        for (hp, mode, what) in [
+            (16, SqpMode::RealTime, "rti_hp16"),
+            (16, SqpMode::Converged, "converged_hp16"),
+            (32, SqpMode::RealTime, "rti_hp32"),
+            (32, SqpMode::Converged, "converged_hp32"),
+        ] {
+            let name = format!("mpc_step_{what}_two_obstacles_{tag}");
+            bench_step(c, &set, &xi, &obstacles, hp, mode, solver, &name);
+        }
+    }
+    for (solver, tag) in solvers {
+        closed_loop(&set, &xi, &obstacles, solver, tag);
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn bench_step(
+    c: &mut Criterion,
+    set: &TubeSet,
+    xi: &[f64; 6],
+    obstacles: &[Obstacle],
+    hp: usize,
+    mode: SqpMode,
+    qp_solver: QpSolver,
+    name: &str,
+) {
+    {
         let settings = MpcSettings {
             hp,
             hc: hp,
             mode,
+            qp_solver,
             ..MpcSettings::default()
         };
         let mut mpc = Mpc::new(set.clone(), settings).expect("valid settings");
-        mpc.step(&xi, &[0.0; 3], &obstacles, &[]).expect("a plan");
+        mpc.step(xi, &[0.0; 3], obstacles, &[]).expect("a plan");
         c.bench_function(name, |b| {
             b.iter(|| {
                 black_box(
-                    mpc.step(&xi, &[0.0; 3], &obstacles, &[])
+                    mpc.step(xi, &[0.0; 3], obstacles, &[])
                         .expect("a plan")
                         .slack,
                 )
             })
         });
     }
-    // a closed loop on f_d: the worst step of 200 RTI steps passing the two obstacles
-    let mut mpc = Mpc::new(set.clone(), MpcSettings::default()).expect("valid settings");
-    let (mut x, mut u) = (xi, [0.0; 3]);
+}
+
+/// A closed loop on f_d: the worst step of 200 RTI steps passing the two obstacles.
+fn closed_loop(
+    set: &TubeSet,
+    xi: &[f64; 6],
+    obstacles: &[Obstacle],
+    qp_solver: QpSolver,
+    tag: &str,
+) {
+    let settings = MpcSettings {
+        qp_solver,
+        ..MpcSettings::default()
+    };
+    let mut mpc = Mpc::new(set.clone(), settings).expect("valid settings");
+    let (mut x, mut u) = (*xi, [0.0; 3]);
     let mut times = Vec::new();
     for _ in 0..200 {
         let t = Instant::now();
-        let plan = mpc.step(&x, &u, &obstacles, &[]).expect("a plan");
+        let plan = mpc.step(&x, &u, obstacles, &[]).expect("a plan");
         times.push(t.elapsed().as_secs_f64() * 1e3);
         x = plan.states[1];
         u = plan.inputs[0];
     }
     times.sort_by(f64::total_cmp);
     println!(
-        "closed loop, 200 RTI steps (Hp = 16, two obstacles): median {:.3} ms, p99 {:.3} ms, max {:.3} ms",
+        "closed loop, 200 RTI steps (Hp = 16, two obstacles, {tag}): median {:.3} ms, p99 {:.3} ms, max {:.3} ms",
         times[100], times[197], times[199]
     );
 }

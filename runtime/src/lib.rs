@@ -14,6 +14,6 @@ pub mod schema;
 mod tube_set;
 
 pub use ancillary::AncillaryInput;
-pub use mpc::{Mpc, MpcError, MpcSettings, Obstacle, Plan, PlanStatus, SqpMode};
+pub use mpc::{Mpc, MpcError, MpcSettings, Obstacle, Plan, PlanStatus, QpSolver, SqpMode};
 pub use schema::{FileFormat, PolytopeFile, SchemaError, SchemaFile, TubeFile};
 pub use tube_set::{TubeSet, MODEL_AGREEMENT};

@@ -3,7 +3,8 @@
 
 use std::path::PathBuf;
 use tubesynth_runtime::{
-    Mpc, MpcError, MpcSettings, Obstacle, Plan, PlanStatus, SchemaFile, SqpMode, TubeFile, TubeSet,
+    Mpc, MpcError, MpcSettings, Obstacle, Plan, PlanStatus, QpSolver, SchemaFile, SqpMode,
+    TubeFile, TubeSet,
 };
 
 fn set() -> TubeSet {
@@ -192,4 +193,129 @@ fn ancillary_law_adds_the_feedback_and_reports_clipping() {
     x[4] = 5.0; // far outside the tube: clipped to U
     let a = set.ancillary(&[0.0, 0.1, 0.0], &x, &x_bar);
     assert!(a.clipped[1] && (a.u[1].abs() - 0.5).abs() < 1e-12, "{a:?}");
+}
+
+/// A situation to plan in: (name, ξ0, u(t−1), obstacles, ψ̇_d).
+type Situation = (&'static str, [f64; 6], [f64; 3], Vec<Obstacle>, f64);
+
+/// The situations the two QP solvers are compared on.
+fn situations(set: &TubeSet) -> Vec<Situation> {
+    let v = set.v_nominal();
+    let ob = |s_o, y_o, b_o| Obstacle {
+        s_o,
+        y_o,
+        a_o: 4.0,
+        b_o,
+    };
+    vec![
+        ("straight", centre(set), [0.0; 3], vec![], 0.0),
+        (
+            "offset",
+            [0.1, v - 0.4, 0.05, 0.02, 1.0, 0.0],
+            [0.0, 0.1, 0.0],
+            vec![],
+            0.0,
+        ),
+        ("curve", centre(set), [0.0; 3], vec![], 0.1),
+        (
+            "one obstacle",
+            centre(set),
+            [0.0; 3],
+            vec![ob(10.0, 0.6, 1.5)],
+            0.0,
+        ),
+        (
+            "two obstacles",
+            centre(set),
+            [0.0; 3],
+            vec![ob(10.0, 0.6, 1.5), ob(25.0, -0.6, 1.5)],
+            0.0,
+        ),
+        (
+            "blocked",
+            centre(set),
+            [0.0; 3],
+            vec![ob(8.0, 0.0, 10.0)],
+            0.0,
+        ),
+    ]
+}
+
+#[test]
+fn the_dual_active_set_solver_finds_the_same_plans_as_clarabel() {
+    let set = set();
+    for mode in [SqpMode::RealTime, SqpMode::Converged] {
+        for hp in [16, 32] {
+            for (name, xi, u_prev, obstacles, r) in situations(&set) {
+                let preview = vec![r; hp];
+                let plan = |solver| {
+                    let st = MpcSettings {
+                        hp,
+                        hc: hp,
+                        mode,
+                        qp_solver: solver,
+                        ..MpcSettings::default()
+                    };
+                    let mut mpc = Mpc::new(set.clone(), st).unwrap();
+                    mpc.step(&xi, &u_prev, &obstacles, &preview).unwrap()
+                };
+                let (a, b) = (plan(QpSolver::Clarabel), plan(QpSolver::DualActiveSet));
+                assert_eq!(a.status, b.status, "{name}, Hp {hp}, {mode:?}");
+                assert_eq!(
+                    a.sqp_iterations, b.sqp_iterations,
+                    "{name}, Hp {hp}, {mode:?}"
+                );
+                let rel = (a.cost - b.cost).abs() / a.cost.abs().max(1.0);
+                assert!(
+                    rel < 1e-6,
+                    "{name}, Hp {hp}, {mode:?}: cost {} vs {}",
+                    a.cost,
+                    b.cost
+                );
+                assert!(
+                    (a.slack - b.slack).abs() < 1e-6,
+                    "{name}: slack {} vs {}",
+                    a.slack,
+                    b.slack
+                );
+                let du = a
+                    .inputs
+                    .iter()
+                    .zip(&b.inputs)
+                    .flat_map(|(p, q)| (0..3).map(move |j| (p[j] - q[j]).abs()))
+                    .fold(0.0, f64::max);
+                assert!(
+                    du < 1e-4,
+                    "{name}, Hp {hp}, {mode:?}: inputs differ by {du}"
+                );
+                check_constraints(&set, &b, &u_prev);
+            }
+        }
+    }
+}
+
+#[test]
+fn an_infeasible_qp_falls_back_with_a_status_on_either_solver() {
+    // u(t−1) outside Ū by more than one step's rate can reach: no u_0 is admissible
+    let mut set = set();
+    set.rate = [0.01; 3];
+    let u_prev = [0.0, set.input_hi[1] + 0.1, 0.0];
+    for solver in [QpSolver::Clarabel, QpSolver::DualActiveSet] {
+        let st = MpcSettings {
+            qp_solver: solver,
+            ..MpcSettings::default()
+        };
+        let mut mpc = Mpc::new(set.clone(), st).unwrap();
+        let plan = mpc.step(&centre(&set), &u_prev, &[], &[]).unwrap();
+        assert!(
+            matches!(plan.status, PlanStatus::Fallback(_)),
+            "{solver:?}: {:?}",
+            plan.status
+        );
+        assert_eq!(plan.inputs.len(), 16);
+        assert!(
+            plan.inputs.iter().all(|u| *u == u_prev),
+            "{solver:?}: holds u(t−1)"
+        );
+    }
 }

@@ -5,7 +5,7 @@
 use super::road::Road;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-use tubesynth_runtime::{MpcSettings, Obstacle, SqpMode};
+use tubesynth_runtime::{MpcSettings, Obstacle, QpSolver, SqpMode};
 
 /// One closed-loop experiment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -199,6 +199,19 @@ pub struct MpcChoice {
     /// Converged SQP instead of one real-time iteration per re-plan.
     #[serde(default)]
     pub converged: bool,
+    /// The QP solver of each SQP iteration.
+    #[serde(default)]
+    pub solver: SolverChoice,
+}
+
+/// The runtime crate's QP solvers ([`tubesynth_runtime::QpSolver`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum SolverChoice {
+    /// Clarabel on the sparse multiple-shooting QP (the runtime's default).
+    #[default]
+    Clarabel,
+    /// The dual active-set method on the condensed QP.
+    DualActiveSet,
 }
 
 impl MpcChoice {
@@ -212,6 +225,10 @@ impl MpcChoice {
         s.hc = self.hc.unwrap_or(s.hc);
         s.hi = self.hi.unwrap_or(s.hi);
         s.q = self.q.unwrap_or(s.q);
+        s.qp_solver = match self.solver {
+            SolverChoice::Clarabel => QpSolver::Clarabel,
+            SolverChoice::DualActiveSet => QpSolver::DualActiveSet,
+        };
         s.mode = if self.converged {
             SqpMode::Converged
         } else {

@@ -1,9 +1,11 @@
 //! The MPC controller: one call per re-plan, returning a plan (never panicking on a failed QP).
 
+use super::condensed::{condense, CondensedQp};
+use super::dual_active_set::{self, DasStatus};
 use super::obstacle::Obstacle;
 use super::problem::{assemble, inputs, row_scales, simulate, Layout};
-use super::qp::Qp;
-use super::settings::{MpcSettings, SqpMode};
+use super::qp::{Qp, QpResult};
+use super::settings::{MpcSettings, QpSolver, SqpMode};
 use crate::model::{Input, State};
 use crate::tube_set::TubeSet;
 use nalgebra::DVector;
@@ -62,6 +64,8 @@ pub struct Mpc {
     scales: Vec<f64>,
     qp: Option<Qp>,
     previous: Option<Plan>,
+    /// The dual active-set solver's last active rows: the next solve starts from them.
+    active_guess: Vec<usize>,
 }
 
 fn finite(xs: &[f64]) -> bool {
@@ -81,6 +85,7 @@ impl Mpc {
             scales,
             qp: None,
             previous: None,
+            active_guess: Vec::new(),
         })
     }
 
@@ -94,9 +99,11 @@ impl Mpc {
         &self.settings
     }
 
-    /// Forget the previous plan (the next step starts from zero increments).
+    /// Forget the previous plan (the next step starts from zero increments, and the
+    /// active-set solver from no active row).
     pub fn reset(&mut self) {
         self.previous = None;
+        self.active_guess.clear();
     }
 
     /// Plan from state `xi0` with the previously applied input `u_prev`, the obstacles in view
@@ -131,23 +138,56 @@ impl Mpc {
         for _ in 0..iterations {
             let u = inputs(st, lay, &z, &u_prev);
             let traj = simulate(&self.set.model, &xi0, &u, preview);
-            let data = assemble(
-                &self.set,
-                st,
-                lay,
-                &self.scales,
-                &u,
-                &traj,
-                &u_prev,
-                &obstacles,
-            );
-            let result = match self.qp.as_mut() {
-                Some(qp) => qp.update_and_solve(&data),
-                None => Qp::new(&data, st.qp_max_iter).map(|mut qp| {
-                    let r = qp.solve();
-                    self.qp = Some(qp);
-                    r
-                }),
+            let result = match st.qp_solver {
+                QpSolver::Clarabel => {
+                    let data = assemble(
+                        &self.set,
+                        st,
+                        lay,
+                        &self.scales,
+                        &u,
+                        &traj,
+                        &u_prev,
+                        &obstacles,
+                    );
+                    match self.qp.as_mut() {
+                        Some(qp) => qp.update_and_solve(&data),
+                        None => Qp::new(&data, st.qp_max_iter).map(|mut qp| {
+                            let r = qp.solve();
+                            self.qp = Some(qp);
+                            r
+                        }),
+                    }
+                }
+                QpSolver::DualActiveSet => {
+                    let c = condense(
+                        &self.set,
+                        st,
+                        lay,
+                        &self.scales,
+                        &z,
+                        &traj,
+                        &u_prev,
+                        &obstacles,
+                    );
+                    // each row enters at most a few times; far above what a solve needs
+                    let limit = 4 * (c.d.len() as u32 + lay.nz as u32);
+                    let s = dual_active_set::solve_from(
+                        &c.h,
+                        &c.g,
+                        &c.ct,
+                        &c.d,
+                        Some(&c.support),
+                        &self.active_guess,
+                        limit,
+                    );
+                    self.active_guess = s.active.iter().map(|a| a.0).collect();
+                    Ok(QpResult {
+                        z: (s.status == DasStatus::Solved).then(|| CondensedQp::to_layout(&s.x)),
+                        status: format!("{:?}", s.status),
+                        iterations: s.iterations,
+                    })
+                }
             };
             sqp_iterations += 1;
             let r = match result {

@@ -14,7 +14,9 @@
 //! normalised by its own half-width so that one slack ε means the same fraction of every
 //! bound; inputs and rates are hard; the rate box is imposed once per block.
 
+mod condensed;
 mod controller;
+mod dual_active_set;
 mod obstacle;
 mod problem;
 mod qp;
@@ -22,4 +24,4 @@ mod settings;
 
 pub use controller::{Mpc, MpcError, Plan, PlanStatus};
 pub use obstacle::Obstacle;
-pub use settings::{MpcSettings, SqpMode};
+pub use settings::{MpcSettings, QpSolver, SqpMode};

@@ -71,8 +71,8 @@ impl Layout {
     }
 }
 
-/// Steps of block j among 0..=min(k, Hc − 1).
-fn count(st: &MpcSettings, k: usize, j: usize) -> f64 {
+/// Steps of block j among 0..=min(k, Hc − 1): ∂u_k/∂Δv_j.
+pub fn count(st: &MpcSettings, k: usize, j: usize) -> f64 {
     let last = k.min(st.hc - 1);
     let (lo, hi) = (j * st.hi, ((j + 1) * st.hi).min(st.hc));
     if last < lo {

@@ -10,9 +10,9 @@ use clarabel::solver::{
 pub struct QpResult {
     /// The solution (when solved).
     pub z: Option<Vec<f64>>,
-    /// Clarabel's status.
-    pub status: SolverStatus,
-    /// Interior-point iterations.
+    /// The solver's status, for messages.
+    pub status: String,
+    /// Iterations (interior-point iterations, or active-set changes).
     pub iterations: u32,
 }
 
@@ -64,7 +64,7 @@ impl Qp {
         let ok = matches!(s.status, SolverStatus::Solved | SolverStatus::AlmostSolved);
         QpResult {
             z: ok.then(|| s.x.clone()),
-            status: s.status,
+            status: format!("{:?}", s.status),
             iterations: s.iterations,
         }
     }

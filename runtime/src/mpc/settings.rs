@@ -11,6 +11,17 @@ pub enum SqpMode {
     Converged,
 }
 
+/// How each SQP subproblem is solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum QpSolver {
+    /// The sparse multiple-shooting QP by Clarabel's interior-point method, built once and
+    /// updated in place.
+    Clarabel,
+    /// The QP condensed onto the blocked input increments and the slack, by a dense dual
+    /// active-set method (Goldfarb–Idnani): exact, and about as many steps as active rows.
+    DualActiveSet,
+}
+
 /// Horizon, weights and solver settings of (37).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MpcSettings {
@@ -41,6 +52,8 @@ pub struct MpcSettings {
     pub sqp_tol: f64,
     /// Clarabel's iteration limit per QP.
     pub qp_max_iter: u32,
+    /// The QP solver.
+    pub qp_solver: QpSolver,
 }
 
 impl Default for MpcSettings {
@@ -61,6 +74,7 @@ impl Default for MpcSettings {
             max_sqp_iterations: 20,
             sqp_tol: 1e-4,
             qp_max_iter: 100,
+            qp_solver: QpSolver::Clarabel,
         }
     }
 }

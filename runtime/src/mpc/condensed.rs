@@ -1,0 +1,235 @@
+//! The same SQP subproblem as [`super::problem`], condensed onto the 3·nb + 1 input variables
+//! and solved by the dual active-set method. They are ordered y = (ε, Δv_0, …, Δv_{nb−1}) —
+//! ε first, then the blocks in time — so that every row touches a prefix of y: a row of
+//! step k only reaches the blocks that start by k (causality), which halves the work of the
+//! solver's row scans. [`CondensedQp::to_layout`] maps y back to the controller's
+//! z = (Δv, ε).
+//!
+//! Inputs are linear in z exactly: u_k = u(t−1) + D_k z with D_k counting the steps of each
+//! block up to k. The states are linearised along the trajectory ξ̂ of the current iterate ẑ:
+//! x_k ≈ ξ̂_k + S_k (z − ẑ), with S_0 = 0 and S_{k+1} = A_k S_k + Bd D_k, A_k = Ad + Γ ∂g/∂ξ(ξ̂_k)
+//! — the multiple-shooting QP with its equality rows eliminated, so both QPs have the same
+//! solution. The cost (37) becomes ½zᵀHz + gᵀz with
+//! H = 2 Σ_{k=1}^{Hp−1} S_kᵀQS_k + 2 Σ_k D_kᵀRD_k + 2·diag(S·steps per block), and every
+//! soft, obstacle, input and rate row becomes a dense row in z. ε has no curvature in (37);
+//! [`EPS_CURVATURE`] gives it just enough for H ≻ 0.
+
+use super::obstacle::Obstacle;
+use super::problem::{count, Layout};
+use super::settings::MpcSettings;
+use crate::model::{Input, State};
+use crate::tube_set::TubeSet;
+use nalgebra::{DMatrix, DVector};
+
+/// The curvature ½ρε² added to the exact penalty λε so that the condensed Hessian is positive
+/// definite. At the optimum it shifts ε by ρε/λ ≈ 10⁻¹¹ of itself (λ = 10⁴) and the cost by
+/// less than 10⁻⁸ relative, far below the solver tolerances of the sparse path.
+pub const EPS_CURVATURE: f64 = 1e-6;
+
+/// The condensed QP: min ½zᵀHz + gᵀz s.t. ctᵀz ≤ d (one row normal per column of `ct`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CondensedQp {
+    /// Hessian.
+    pub h: DMatrix<f64>,
+    /// Gradient.
+    pub g: DVector<f64>,
+    /// Row normals, one per column.
+    pub ct: DMatrix<f64>,
+    /// Right-hand sides.
+    pub d: DVector<f64>,
+    /// Row i touches only y_0 … y_{support[i]−1}.
+    pub support: Vec<usize>,
+}
+
+/// Index of ε in y.
+const E: usize = 0;
+/// Offset of the blocks Δv in y.
+const V: usize = 1;
+
+impl CondensedQp {
+    /// The controller's z = (Δv, ε) for a solution y.
+    pub fn to_layout(y: &DVector<f64>) -> Vec<f64> {
+        let mut z: Vec<f64> = y.iter().skip(V).copied().collect();
+        z.push(y[E]);
+        z
+    }
+
+    /// y for the controller's z.
+    fn from_layout(z: &DVector<f64>) -> DVector<f64> {
+        let n = z.len();
+        DVector::from_fn(n, |i, _| if i == E { z[n - 1] } else { z[i - V] })
+    }
+}
+
+/// Build the condensed QP at the iterate `z_hat` (whose inputs are `u_hat` and trajectory
+/// `traj`).
+#[allow(clippy::too_many_arguments)]
+pub fn condense(
+    set: &TubeSet,
+    st: &MpcSettings,
+    lay: &Layout,
+    scales: &[f64],
+    z_hat: &DVector<f64>,
+    traj: &[State],
+    u_prev: &Input,
+    obstacles: &[Obstacle],
+) -> CondensedQp {
+    let (hp, nb, nz) = (lay.hp, lay.nb, lay.nz);
+    let y_hat = CondensedQp::from_layout(z_hat);
+    let m = &set.model;
+    let reference = st
+        .reference
+        .unwrap_or([0.0, set.v_nominal(), 0.0, 0.0, 0.0, 0.0]);
+    // counts c[k][j] = ∂u_k/∂Δv_j (the same for every input component)
+    let counts: Vec<Vec<f64>> = (0..hp)
+        .map(|k| (0..nb).map(|j| count(st, k, j)).collect())
+        .collect();
+    // S_k (6 × nz) for k = 0..=Hp, and the affine parts e_k = ξ̂_k − S_k ẑ. S_k depends only
+    // on the blocks that start before step k, so only its first `width[k]` columns are
+    // non-zero; every product below is restricted to them.
+    // the prefix of y that u_k reaches, and that x_k reaches (x_0 is fixed)
+    let input_width = |k: usize| V + 3 * (k.min(st.hc - 1) / st.hi + 1);
+    let width: Vec<usize> = (0..=hp)
+        .map(|k| if k == 0 { 0 } else { input_width(k - 1) })
+        .collect();
+    let mut sens: Vec<DMatrix<f64>> = Vec::with_capacity(hp + 1);
+    sens.push(DMatrix::zeros(6, nz));
+    for k in 0..hp {
+        let a = m.ad + m.gamma * m.model.jacobian_g(&traj[k]);
+        let mut next = DMatrix::zeros(6, nz);
+        let w = width[k];
+        if w > 0 {
+            let a = DMatrix::from_column_slice(6, 6, a.as_slice());
+            next.columns_mut(0, w)
+                .gemm(1.0, &a, &sens[k].columns(0, w), 0.0);
+        }
+        for (j, &c) in counts[k].iter().enumerate() {
+            if c != 0.0 {
+                for i in 0..3 {
+                    for r in 0..6 {
+                        next[(r, V + 3 * j + i)] += m.bd[(r, i)] * c;
+                    }
+                }
+            }
+        }
+        sens.push(next);
+    }
+    let affine: Vec<DVector<f64>> = (0..=hp)
+        .map(|k| DVector::from_column_slice(traj[k].as_slice()) - &sens[k] * &y_hat)
+        .collect();
+    // cost
+    let mut h = DMatrix::zeros(nz, nz);
+    let mut g = DVector::zeros(nz);
+    for k in 1..hp {
+        let w = width[k];
+        let sk = sens[k].columns(0, w);
+        let mut qs = sk.clone_owned();
+        for r in 0..6 {
+            qs.row_mut(r).scale_mut(2.0 * st.q[r]);
+        }
+        h.view_mut((0, 0), (w, w)).gemm_tr(1.0, &sk, &qs, 1.0);
+        let resid = DVector::from_fn(6, |r, _| affine[k][r] - reference[r]);
+        g.rows_mut(0, w).gemv_tr(1.0, &qs, &resid, 1.0);
+    }
+    for ck in &counts {
+        for i in 0..3 {
+            for (j1, &c1) in ck.iter().enumerate() {
+                if c1 == 0.0 {
+                    continue;
+                }
+                g[V + 3 * j1 + i] += 2.0 * st.r[i] * c1 * u_prev[i];
+                for (j2, &c2) in ck.iter().enumerate() {
+                    h[(V + 3 * j1 + i, V + 3 * j2 + i)] += 2.0 * st.r[i] * c1 * c2;
+                }
+            }
+        }
+    }
+    for j in 0..nb {
+        let steps = (((j + 1) * st.hi).min(st.hc) - j * st.hi) as f64;
+        for i in 0..3 {
+            h[(V + 3 * j + i, V + 3 * j + i)] += 2.0 * st.s[i] * steps;
+        }
+    }
+    h[(E, E)] += EPS_CURVATURE;
+    g[E] += st.lambda;
+    // rows, written in place: soft state and obstacle rows per step, inputs, rates, ε ≥ 0
+    let n_obs = obstacles.len().min(lay.no);
+    let rows = hp * (lay.ns + n_obs) + 6 * hp + 6 * nb + 1;
+    let mut ct = DMatrix::zeros(nz, rows);
+    let mut d = DVector::zeros(rows);
+    let mut support = vec![0; rows];
+    let mut row = 0;
+    let state_rows: Vec<Vec<(usize, f64)>> = (0..lay.ns)
+        .map(|i| {
+            (0..6)
+                .filter(|&c| set.state_a[(i, c)] != 0.0)
+                .map(|c| (c, set.state_a[(i, c)]))
+                .collect()
+        })
+        .collect();
+    for k in 1..=hp {
+        let (sk, w, xk) = (&sens[k], width[k], &traj[k]);
+        for (i, entries) in state_rows.iter().enumerate() {
+            let mut col = ct.column_mut(row);
+            let mut off = set.state_b[i];
+            for &(c, v) in entries {
+                for q in 0..w {
+                    col[q] += v * sk[(c, q)];
+                }
+                off -= v * affine[k][c];
+            }
+            col[E] = -scales[i];
+            d[row] = off;
+            support[row] = w.max(V);
+            row += 1;
+        }
+        for ob in obstacles.iter().take(lay.no) {
+            let (phi, gr) = ob.phi(xk[5], xk[4], set.s_z, set.y_z);
+            let mut col = ct.column_mut(row);
+            for q in 0..w {
+                col[q] = -(gr[0] * sk[(5, q)] + gr[1] * sk[(4, q)]);
+            }
+            col[E] = -1.0;
+            d[row] = phi - 1.0 - gr[0] * xk[5] - gr[1] * xk[4]
+                + gr[0] * affine[k][5]
+                + gr[1] * affine[k][4];
+            support[row] = w.max(V);
+            row += 1;
+        }
+    }
+    // every u_k moves with Δv_0 at least (count(k, 0) ≥ 1), so no input row is constant
+    for (k, ck) in counts.iter().enumerate() {
+        for i in 0..3 {
+            for (j, &cj) in ck.iter().enumerate() {
+                ct[(V + 3 * j + i, row)] = cj;
+                ct[(V + 3 * j + i, row + 1)] = -cj;
+            }
+            d[row] = set.input_hi[i] - u_prev[i];
+            d[row + 1] = u_prev[i] - set.input_lo[i];
+            support[row] = input_width(k);
+            support[row + 1] = input_width(k);
+            row += 2;
+        }
+    }
+    for j in 0..nb {
+        for i in 0..3 {
+            ct[(V + 3 * j + i, row)] = 1.0;
+            ct[(V + 3 * j + i, row + 1)] = -1.0;
+            d[row] = set.rate[i];
+            d[row + 1] = set.rate[i];
+            support[row] = V + 3 * j + i + 1;
+            support[row + 1] = V + 3 * j + i + 1;
+            row += 2;
+        }
+    }
+    ct[(E, row)] = -1.0;
+    support[row] = V;
+    debug_assert_eq!(row + 1, rows);
+    CondensedQp {
+        h,
+        g,
+        ct,
+        d,
+        support,
+    }
+}

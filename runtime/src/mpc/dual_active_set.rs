@@ -1,0 +1,589 @@
+//! A dense strictly convex QP solver: the dual active-set method of Goldfarb & Idnani,
+//! "A numerically stable dual method for solving strictly convex quadratic programs",
+//! Math. Programming 27 (1983).
+//!
+//! ```text
+//!     min ½ xᵀHx + gᵀx   s.t.   c_iᵀx ≤ d_i  (i = 1..m),   H ≻ 0.
+//! ```
+//!
+//! It starts at the unconstrained minimum x = −H⁻¹g, which is dual feasible, and adds the
+//! most violated constraint at a time, moving primal and dual variables so that every
+//! active constraint stays tight and every multiplier non-negative, dropping a constraint
+//! when its multiplier would turn negative. The dual objective rises strictly, so it ends —
+//! at the exact optimum, not within a tolerance of it — after a number of steps close to
+//! the number of constraints active there. The factorisation it carries is J = L⁻ᵀQ with
+//! H = LLᵀ and JᵀN_A = [R; 0] (N_A the active normals), updated by Givens rotations when a
+//! constraint enters or leaves: O(n²) per change, plus O(mn) to find the most violated row.
+//!
+//! For the MPC's condensed QP (25 variables, about 370 rows at Hp = 16) only a dozen or two
+//! rows are active at the optimum, so a solve costs a few dozen such steps — far less than
+//! the sparse interior-point solve of the multiple-shooting QP, which cannot be warm-started
+//! and pays ~10 factorisations of the full KKT system.
+
+use nalgebra::{DMatrix, DVector};
+
+/// Relative feasibility tolerance: row i counts as violated when
+/// c_iᵀx − d_i > FEAS_TOL·(1 + |d_i| + ‖c_i‖·‖x‖).
+pub const FEAS_TOL: f64 = 1e-10;
+
+/// A new normal whose component outside the span of the active normals is below this
+/// (relative to its norm) is treated as dependent on them.
+const DEPENDENCE_TOL: f64 = 1e-12;
+
+/// The outcome of a solve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DasStatus {
+    /// Optimal.
+    Solved,
+    /// The constraints admit no point (the violated row cannot be reached).
+    Infeasible,
+    /// H is not positive definite.
+    NotConvex,
+    /// The step limit was reached.
+    MaxIterations,
+}
+
+/// The solution and the work done.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DasSolution {
+    /// Status.
+    pub status: DasStatus,
+    /// The last primal iterate (optimal when solved).
+    pub x: DVector<f64>,
+    /// Rows active at the end, with their multipliers (≥ 0).
+    pub active: Vec<(usize, f64)>,
+    /// Active-set changes, the warm start's included.
+    pub iterations: u32,
+}
+
+/// The state of the method: an "S-pair" — x minimises the objective on the manifold where
+/// the active rows hold with equality, and their multipliers are ≥ 0 — with its factors.
+struct State<'a> {
+    ct: &'a DMatrix<f64>,
+    d: &'a DVector<f64>,
+    norms: Vec<f64>,
+    /// Row i touches only variables 0..support[i].
+    support: Vec<usize>,
+    chol: nalgebra::Cholesky<f64, nalgebra::Dyn>,
+    /// L⁻ᵀ, the factor J of the unconstrained start.
+    j0: DMatrix<f64>,
+    g: &'a DVector<f64>,
+    x: DVector<f64>,
+    j: DMatrix<f64>,
+    r: DMatrix<f64>,
+    active: Vec<usize>,
+    u: Vec<f64>,
+    is_active: Vec<bool>,
+    dvec: DVector<f64>,
+    z: DVector<f64>,
+    rr: Vec<f64>,
+    iterations: u32,
+}
+
+/// What one attempt to make a row active did.
+enum Added {
+    /// It is active.
+    Yes,
+    /// Its normal lies in the span of the active ones.
+    Dependent,
+}
+
+impl<'a> State<'a> {
+    fn new(
+        h: &DMatrix<f64>,
+        g: &'a DVector<f64>,
+        ct: &'a DMatrix<f64>,
+        d: &'a DVector<f64>,
+        support: Option<&[usize]>,
+    ) -> Option<Self> {
+        let n = g.len();
+        let support: Vec<usize> = match support {
+            Some(s) => s.iter().map(|&l| l.min(n)).collect(),
+            None => vec![n; d.len()],
+        };
+        let chol = h.clone().cholesky()?;
+        let mut j0 = DMatrix::identity(n, n);
+        if !chol.l().transpose().solve_upper_triangular_mut(&mut j0) {
+            return None;
+        }
+        let norms = (0..d.len()).map(|i| ct.column(i).norm()).collect();
+        let mut s = Self {
+            ct,
+            d,
+            norms,
+            support,
+            chol,
+            j0,
+            g,
+            x: DVector::zeros(n),
+            j: DMatrix::zeros(n, n),
+            r: DMatrix::zeros(n, n),
+            active: Vec::new(),
+            u: Vec::new(),
+            is_active: vec![false; d.len()],
+            dvec: DVector::zeros(n),
+            z: DVector::zeros(n),
+            rr: vec![0.0; n],
+            iterations: 0,
+        };
+        s.reset();
+        Some(s)
+    }
+
+    /// The unconstrained minimum x = −H⁻¹g with no active row, J = L⁻ᵀ.
+    fn reset(&mut self) {
+        self.j.copy_from(&self.j0);
+        self.x = -self.chol.solve(self.g);
+        self.r.fill(0.0);
+        for &i in &self.active {
+            self.is_active[i] = false;
+        }
+        self.active.clear();
+        self.u.clear();
+    }
+
+    /// The primal direction z = J₂d₂ and dual direction r = R⁻¹d₁ for row p (d = Jᵀn_p,
+    /// n_p = −c_p); returns ‖d₂‖ > 0 (whether z moves row p at all).
+    fn directions(&mut self, p: usize) -> bool {
+        let (n, q) = (self.x.len(), self.active.len());
+        let len = self.support[p];
+        self.dvec.gemv_tr(
+            -1.0,
+            &self.j.rows(0, len),
+            &self.ct.column(p).rows(0, len),
+            0.0,
+        );
+        self.z.fill(0.0);
+        for c in q..n {
+            self.z.axpy(self.dvec[c], &self.j.column(c), 1.0);
+        }
+        for i in (0..q).rev() {
+            let mut s = self.dvec[i];
+            for c in i + 1..q {
+                s -= self.r[(i, c)] * self.rr[c];
+            }
+            self.rr[i] = s / self.r[(i, i)];
+        }
+        // ‖d₂‖² = zᵀn_p: the part of the normal outside the active span, in H's metric
+        self.dvec.rows(q, n - q).norm() > DEPENDENCE_TOL * self.dvec.norm()
+    }
+
+    /// s_p = d_p − c_pᵀx (negative: violated).
+    fn slack(&self, p: usize) -> f64 {
+        self.d[p] - self.row_dot(p, &self.x)
+    }
+
+    /// c_pᵀv over the row's support.
+    fn row_dot(&self, p: usize, v: &DVector<f64>) -> f64 {
+        let len = self.support[p];
+        self.ct.column(p).rows(0, len).dot(&v.rows(0, len))
+    }
+
+    fn push_active(&mut self, p: usize, up: f64) {
+        let q = self.active.len();
+        add_constraint(&mut self.j, &mut self.r, &mut self.dvec, q);
+        self.active.push(p);
+        self.u.push(up);
+        self.is_active[p] = true;
+    }
+
+    fn remove_active(&mut self, l: usize) {
+        let q = self.active.len();
+        self.is_active[self.active[l]] = false;
+        drop_constraint(&mut self.j, &mut self.r, l, q);
+        self.active.remove(l);
+        self.u.remove(l);
+    }
+
+    /// Make row p hold with equality, moving x along z by whatever step that takes (either
+    /// sign) — the way the method adds equality rows. Multipliers may turn negative.
+    fn force(&mut self, p: usize) -> Added {
+        self.iterations += 1;
+        if !self.directions(p) {
+            return Added::Dependent;
+        }
+        let zn = -self.row_dot(p, &self.z);
+        let t = -self.slack(p) / zn;
+        self.x.axpy(t, &self.z, 1.0);
+        for (k, uk) in self.u.iter_mut().enumerate() {
+            *uk -= t * self.rr[k];
+        }
+        self.push_active(p, t);
+        Added::Yes
+    }
+
+    /// The method's step for a violated row p: full steps that make it active, partial steps
+    /// that drop a row whose multiplier reaches zero first.
+    fn add(&mut self, p: usize, max_iter: u32) -> Result<(), DasStatus> {
+        let mut up = 0.0;
+        loop {
+            self.iterations += 1;
+            if self.iterations > max_iter {
+                return Err(DasStatus::MaxIterations);
+            }
+            let moves = self.directions(p);
+            let (mut t1, mut l) = (f64::INFINITY, None);
+            for (k, &uk) in self.u.iter().enumerate() {
+                if self.rr[k] > 0.0 {
+                    let t = uk / self.rr[k];
+                    if t < t1 {
+                        t1 = t;
+                        l = Some(k);
+                    }
+                }
+            }
+            let zn = -self.row_dot(p, &self.z);
+            let t2 = if moves && zn > 0.0 {
+                -self.slack(p) / zn
+            } else {
+                f64::INFINITY
+            };
+            let t = t1.min(t2);
+            if t.is_infinite() {
+                return Err(DasStatus::Infeasible);
+            }
+            for (k, uk) in self.u.iter_mut().enumerate() {
+                *uk -= t * self.rr[k];
+            }
+            up += t;
+            if t2.is_finite() {
+                self.x.axpy(t, &self.z, 1.0);
+            }
+            if t == t2 {
+                self.push_active(p, up);
+                return Ok(());
+            }
+            let l = l.expect("a finite partial step has a blocking row");
+            self.remove_active(l);
+        }
+    }
+
+    /// The most violated inactive row (violation over its norm), if any.
+    fn most_violated(&self) -> Option<usize> {
+        let xn = self.x.norm();
+        let mut p = None;
+        let mut worst = 0.0;
+        for i in 0..self.d.len() {
+            if self.is_active[i] || self.norms[i] == 0.0 {
+                continue;
+            }
+            let v = self.row_dot(i, &self.x) - self.d[i];
+            if v > FEAS_TOL * (1.0 + self.d[i].abs() + self.norms[i] * xn) {
+                let scaled = v / self.norms[i];
+                if scaled > worst {
+                    worst = scaled;
+                    p = Some(i);
+                }
+            }
+        }
+        p
+    }
+
+    /// Start from the rows `guess` (a previous active set): make them hold with equality; drop
+    /// those whose multipliers come out negative and repeat, so that the result is an S-pair.
+    /// Falls back to the cold start if that does not settle in a few rounds.
+    fn warm_start(&mut self, guess: &[usize]) {
+        let mut set: Vec<usize> = guess
+            .iter()
+            .copied()
+            .filter(|&i| i < self.d.len())
+            .collect();
+        for _ in 0..WARM_ROUNDS {
+            self.reset();
+            for &p in &set {
+                if !self.is_active[p] && self.norms[p] > 0.0 {
+                    let _ = self.force(p);
+                }
+            }
+            let negative: Vec<usize> = (0..self.active.len())
+                .filter(|&k| self.u[k] < 0.0)
+                .map(|k| self.active[k])
+                .collect();
+            if negative.is_empty() {
+                self.refresh();
+                return;
+            }
+            set = self
+                .active
+                .iter()
+                .copied()
+                .filter(|i| !negative.contains(i))
+                .collect();
+        }
+        self.reset();
+    }
+
+    /// Recompute x and the multipliers of the current active set from the factors alone.
+    /// With x = Jy the problem becomes min ½‖y‖² + (Jᵀg)ᵀy s.t. Rᵀy₁ = b_A (b_i = −d_i in the
+    /// ≥ form), so y₁ = R⁻ᵀb_A, y₂ = −(Jᵀg)₂ and u = R⁻¹(y₁ + (Jᵀg)₁). The steps that built
+    /// the state accumulate rounding in proportion to their lengths — a warm start's forced
+    /// steps from the unconstrained minimum can be long (ε sits at −λ/ρ there) — while J and R
+    /// come from orthogonal rotations and stay accurate.
+    fn refresh(&mut self) {
+        let (n, q) = (self.x.len(), self.active.len());
+        let jg = self.j.tr_mul(self.g);
+        let mut y = DVector::zeros(n);
+        for k in 0..q {
+            let mut s = -self.d[self.active[k]];
+            for i in 0..k {
+                s -= self.r[(i, k)] * y[i];
+            }
+            y[k] = s / self.r[(k, k)];
+        }
+        for k in q..n {
+            y[k] = -jg[k];
+        }
+        self.x = &self.j * &y;
+        for i in (0..q).rev() {
+            let mut s = y[i] + jg[i];
+            for c in i + 1..q {
+                s -= self.r[(i, c)] * self.u[c];
+            }
+            self.u[i] = s / self.r[(i, i)];
+        }
+    }
+
+    fn finish(self, status: DasStatus) -> DasSolution {
+        DasSolution {
+            status,
+            x: self.x,
+            active: self.active.into_iter().zip(self.u).collect(),
+            iterations: self.iterations,
+        }
+    }
+}
+
+/// Rounds of dropping negative multipliers in a warm start before it gives up.
+const WARM_ROUNDS: usize = 4;
+
+/// Solve min ½xᵀHx + gᵀx s.t. `ct.column(i)ᵀ x ≤ d[i]`, from the unconstrained minimum.
+/// `ct` is n × m (one constraint normal per column, so each is contiguous).
+#[cfg(test)]
+pub fn solve(
+    h: &DMatrix<f64>,
+    g: &DVector<f64>,
+    ct: &DMatrix<f64>,
+    d: &DVector<f64>,
+    max_iter: u32,
+) -> DasSolution {
+    solve_from(h, g, ct, d, None, &[], max_iter)
+}
+
+/// As [`solve`], with two aids. `support[i]`, if given, says that row i touches only the
+/// variables 0..support[i] (zeros beyond are then never read). `guess` is a set of rows to
+/// start from as active (e.g. the previous SQP iteration's active set); a wrong guess costs
+/// time, never the result: the start is turned into a valid state of the method (or abandoned
+/// for the cold one) before it proceeds.
+pub fn solve_from(
+    h: &DMatrix<f64>,
+    g: &DVector<f64>,
+    ct: &DMatrix<f64>,
+    d: &DVector<f64>,
+    support: Option<&[usize]>,
+    guess: &[usize],
+    max_iter: u32,
+) -> DasSolution {
+    let Some(mut s) = State::new(h, g, ct, d, support) else {
+        return DasSolution {
+            status: DasStatus::NotConvex,
+            x: DVector::zeros(g.len()),
+            active: vec![],
+            iterations: 0,
+        };
+    };
+    if !guess.is_empty() {
+        s.warm_start(guess);
+    }
+    loop {
+        let Some(p) = s.most_violated() else {
+            s.refresh();
+            return s.finish(DasStatus::Solved);
+        };
+        if let Err(status) = s.add(p, max_iter) {
+            return s.finish(status);
+        }
+        // keep the next choice of row and step exact (O(n²), against O(mn) for the choice)
+        s.refresh();
+    }
+}
+
+/// Givens rotation (c, s) with c·a + s·b = hypot(a, b), −s·a + c·b = 0.
+fn givens(a: f64, b: f64) -> (f64, f64, f64) {
+    // no overflow is possible at the magnitudes of a QP's factors; sqrt is 3× faster than hypot
+    let h = (a * a + b * b).sqrt();
+    if h == 0.0 {
+        (1.0, 0.0, 0.0)
+    } else {
+        (a / h, b / h, h)
+    }
+}
+
+/// Rotate columns a, b of J: J ← J·[[c, −s], [s, c]].
+fn rotate_columns(j: &mut DMatrix<f64>, a: usize, b: usize, c: f64, s: f64) {
+    for i in 0..j.nrows() {
+        let (ja, jb) = (j[(i, a)], j[(i, b)]);
+        j[(i, a)] = c * ja + s * jb;
+        j[(i, b)] = -s * ja + c * jb;
+    }
+}
+
+/// Make d = Jᵀn_p zero below position q by rotations of J's columns, and append d[0..=q] to R.
+fn add_constraint(j: &mut DMatrix<f64>, r: &mut DMatrix<f64>, d: &mut DVector<f64>, q: usize) {
+    let n = d.len();
+    for k in (q + 1..n).rev() {
+        let (c, s, h) = givens(d[k - 1], d[k]);
+        if s == 0.0 {
+            continue;
+        }
+        d[k - 1] = h;
+        d[k] = 0.0;
+        rotate_columns(j, k - 1, k, c, s);
+    }
+    for i in 0..=q {
+        r[(i, q)] = d[i];
+    }
+}
+
+/// Remove active column l from R (q columns) and restore its triangle by rotations of rows,
+/// mirrored on J's columns.
+fn drop_constraint(j: &mut DMatrix<f64>, r: &mut DMatrix<f64>, l: usize, q: usize) {
+    for c in l..q - 1 {
+        for i in 0..q {
+            r[(i, c)] = r[(i, c + 1)];
+        }
+    }
+    for i in 0..q {
+        r[(i, q - 1)] = 0.0;
+    }
+    for k in l..q - 1 {
+        let (c, s, h) = givens(r[(k, k)], r[(k + 1, k)]);
+        if s == 0.0 {
+            continue;
+        }
+        r[(k, k)] = h;
+        r[(k + 1, k)] = 0.0;
+        for col in k + 1..q - 1 {
+            let (a, b) = (r[(k, col)], r[(k + 1, col)]);
+            r[(k, col)] = c * a + s * b;
+            r[(k + 1, col)] = -s * a + c * b;
+        }
+        rotate_columns(j, k, k + 1, c, s);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// KKT conditions of the ≤ form: Hx + g + Σ u_i c_i = 0, u ≥ 0, feasibility, and
+    /// complementarity on the active rows.
+    fn kkt_residual(
+        h: &DMatrix<f64>,
+        g: &DVector<f64>,
+        ct: &DMatrix<f64>,
+        d: &DVector<f64>,
+        s: &DasSolution,
+    ) -> f64 {
+        let mut grad = h * &s.x + g;
+        for &(i, ui) in &s.active {
+            assert!(ui >= -1e-12, "negative multiplier {ui}");
+            grad.axpy(ui, &ct.column(i), 1.0);
+            assert!(
+                (ct.column(i).dot(&s.x) - d[i]).abs() < 1e-8,
+                "active row not tight"
+            );
+        }
+        let viol = (0..d.len())
+            .map(|i| (ct.column(i).dot(&s.x) - d[i]).max(0.0))
+            .fold(0.0, f64::max);
+        grad.amax().max(viol)
+    }
+
+    fn lcg(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    #[test]
+    fn a_box_projection_is_exact() {
+        // min ½‖x − (2, −3)‖² s.t. |x_i| ≤ 1  →  x = (1, −1)
+        let h = DMatrix::identity(2, 2);
+        let g = DVector::from_vec(vec![-2.0, 3.0]);
+        let ct = DMatrix::from_row_slice(2, 4, &[1.0, -1.0, 0.0, 0.0, 0.0, 0.0, 1.0, -1.0]);
+        let d = DVector::from_element(4, 1.0);
+        let s = solve(&h, &g, &ct, &d, 100);
+        assert_eq!(s.status, DasStatus::Solved);
+        assert!(
+            (s.x[0] - 1.0).abs() < 1e-14 && (s.x[1] + 1.0).abs() < 1e-14,
+            "{}",
+            s.x
+        );
+        assert_eq!(s.active.len(), 2);
+    }
+
+    #[test]
+    fn random_problems_meet_their_kkt_conditions() {
+        let mut st = 7u64;
+        for trial in 0..200 {
+            let n = 2 + trial % 9;
+            let m = 3 * n + trial % 7;
+            let a = DMatrix::from_fn(n, n, |_, _| lcg(&mut st));
+            let h = &a * a.transpose() + DMatrix::identity(n, n) * 0.1;
+            let g = DVector::from_fn(n, |_, _| 5.0 * lcg(&mut st));
+            let ct = DMatrix::from_fn(n, m, |_, _| lcg(&mut st));
+            // feasible by construction: the origin satisfies every row
+            let d = DVector::from_fn(m, |_, _| 0.1 + lcg(&mut st).abs());
+            let s = solve(&h, &g, &ct, &d, 1000);
+            assert_eq!(s.status, DasStatus::Solved, "trial {trial}");
+            let res = kkt_residual(&h, &g, &ct, &d, &s);
+            assert!(res < 1e-8, "trial {trial}: KKT residual {res}");
+        }
+    }
+
+    #[test]
+    fn warm_starts_from_right_and_wrong_guesses_reach_the_same_optimum() {
+        let mut st = 11u64;
+        let mut saved = 0i64;
+        for trial in 0..200 {
+            let n = 3 + trial % 8;
+            let m = 4 * n;
+            let a = DMatrix::from_fn(n, n, |_, _| lcg(&mut st));
+            let h = &a * a.transpose() + DMatrix::identity(n, n) * 0.1;
+            let g = DVector::from_fn(n, |_, _| 5.0 * lcg(&mut st));
+            let ct = DMatrix::from_fn(n, m, |_, _| lcg(&mut st));
+            let d = DVector::from_fn(m, |_, _| 0.1 + lcg(&mut st).abs());
+            let cold = solve(&h, &g, &ct, &d, 1000);
+            assert_eq!(cold.status, DasStatus::Solved);
+            let right: Vec<usize> = cold.active.iter().map(|a| a.0).collect();
+            let warm = solve_from(&h, &g, &ct, &d, None, &right, 1000);
+            assert_eq!(warm.status, DasStatus::Solved, "trial {trial}");
+            assert!((&warm.x - &cold.x).amax() < 1e-9, "trial {trial}");
+            assert!(kkt_residual(&h, &g, &ct, &d, &warm) < 1e-8);
+            saved += i64::from(cold.iterations) - i64::from(warm.iterations);
+            // a wrong guess: every third row, plus some of the right ones
+            let wrong: Vec<usize> = (0..m)
+                .step_by(3)
+                .chain(right.iter().copied().take(1))
+                .collect();
+            let w = solve_from(&h, &g, &ct, &d, None, &wrong, 1000);
+            assert_eq!(w.status, DasStatus::Solved, "trial {trial}");
+            let res = kkt_residual(&h, &g, &ct, &d, &w);
+            assert!(res < 1e-8, "trial {trial}: wrong guess, KKT residual {res}");
+        }
+        // replaying the right active set costs one change per row, the cold solve at least that
+        assert!(saved > 100, "the right guess should save changes: {saved}");
+    }
+
+    #[test]
+    fn contradicting_rows_are_infeasible_and_an_indefinite_h_is_refused() {
+        let h = DMatrix::identity(1, 1);
+        let g = DVector::from_vec(vec![0.0]);
+        let ct = DMatrix::from_row_slice(1, 2, &[1.0, -1.0]);
+        let d = DVector::from_vec(vec![-1.0, -1.0]); // x ≤ −1 and x ≥ 1
+        assert_eq!(solve(&h, &g, &ct, &d, 100).status, DasStatus::Infeasible);
+        let h = DMatrix::from_row_slice(1, 1, &[-1.0]);
+        assert_eq!(solve(&h, &g, &ct, &d, 100).status, DasStatus::NotConvex);
+    }
+}
