@@ -44,6 +44,35 @@ fn on_the_model_plant_every_guaranteed_step_is_in_the_tube() {
 }
 
 #[test]
+fn replanning_from_the_measurement_keeps_the_guarantee_too() {
+    let mut sc = scenario("paper_7_1_model");
+    sc.duration_s = 3.0;
+    sc.replan_from = tubesynth::sim::scenario::ReplanFrom::Measured;
+    let ctx = Context::new(sc, default_set()).unwrap();
+    let s = summary(&ctx, Controller::Robust, 2);
+    assert_eq!(s.guaranteed_containment, Some(1.0), "{s:?}");
+    assert_eq!(s.reanchors, 0, "{s:?}");
+}
+
+#[test]
+fn an_obstacle_the_mpc_never_sees_is_hit_and_one_it_sees_is_avoided() {
+    let mut sc = scenario("paper_7_1");
+    sc.duration_s = 3.5;
+    sc.disturbance = Disturbance::None;
+    sc.obstacles.truncate(1);
+    sc.obstacles[0].s_o = 25.0;
+    let run = |appear_s: f64| {
+        let mut sc = sc.clone();
+        sc.obstacles[0].appear_s = appear_s;
+        let ctx = Context::new(sc, default_set()).unwrap();
+        summary(&ctx, Controller::Robust, 1)
+    };
+    let (seen, unseen) = (run(0.0), run(100.0));
+    assert_eq!(seen.collisions, 0, "{seen:?}");
+    assert_eq!(unseen.collisions, 1, "{unseen:?}");
+}
+
+#[test]
 fn a_disturbance_outside_w_leaves_the_tube_and_the_check_sees_it() {
     let mut sc = scenario("paper_7_1_model");
     sc.duration_s = 4.0;
