@@ -2,8 +2,9 @@
 //! end. The long Monte-Carlo runs of `docs/results.md` are `#[ignore]`d: run them with
 //! `cargo test --release --test sim_closed_loop -- --ignored`.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use tubesynth::sim::closed_loop::{Context, Controller};
 use tubesynth::sim::monte_carlo::{run_trials, ControllerSummary};
 use tubesynth::sim::scenario::{Disturbance, PlantChoice};
@@ -101,29 +102,14 @@ fn the_robust_controller_passes_both_obstacles_on_the_pacejka_plant() {
 }
 
 fn simulate(dir: &Path, args: &[&str]) -> (Option<i32>, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_tubesynth"))
-        .arg("simulate")
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap();
-    (
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
-
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("tubesynth-sim-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    let mut all = vec!["simulate"];
+    all.extend_from_slice(args);
+    common::tubesynth_in(dir, &all)
 }
 
 #[test]
 fn simulate_writes_the_summary_the_trials_and_the_figures() {
-    let d = temp_dir("e2e");
+    let d = common::temp_dir("sim-e2e");
     let vehicle = repo("examples/vehicles/gao2014.ron");
     let text = format!(
         r#"(name: "short", vehicle: "{}", obstacles: [(s_o: 25.0, y_o: 0.5, a_o: 4.0, b_o: 1.5)],
@@ -172,7 +158,7 @@ fn simulate_writes_the_summary_the_trials_and_the_figures() {
 
 #[test]
 fn bad_scenarios_fail_in_one_line_and_write_nothing() {
-    let d = temp_dir("bad");
+    let d = common::temp_dir("sim-bad");
     let vehicle = repo("examples/vehicles/gao2014.ron");
     let cases = [
         ("syntax.ron", "(name: \"x\", ".to_string(), "short.ron"),

@@ -88,3 +88,25 @@ pub fn cross_polytope(n: usize) -> Polytope {
 pub fn factorial(n: usize) -> f64 {
     (1..=n).map(|k| k as f64).product()
 }
+
+/// Run the `tubesynth` binary in `dir`: (exit code, stdout, stderr).
+pub fn tubesynth_in(dir: &std::path::Path, args: &[&str]) -> (Option<i32>, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_tubesynth"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+/// An empty directory of this test process under the system's temporary directory.
+pub fn temp_dir(tag: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("tubesynth-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
