@@ -319,3 +319,68 @@ fn an_infeasible_qp_falls_back_with_a_status_on_either_solver() {
         );
     }
 }
+
+#[test]
+fn the_two_solvers_agree_on_random_situations() {
+    // states across the tightened envelope, previous inputs across Ū, 0–2 random obstacles
+    let set = set();
+    let mut seed = 2014u64;
+    let mut uniform = |lo: f64, hi: f64| {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
+    };
+    let v = set.v_nominal();
+    let mut compared = 0;
+    for case in 0..40 {
+        let xi = [
+            uniform(-0.3, 0.3),
+            v + uniform(-0.6, 0.6),
+            uniform(-0.15, 0.15),
+            uniform(-0.08, 0.08),
+            uniform(-2.0, 2.0),
+            0.0,
+        ];
+        let u_prev: [f64; 3] =
+            std::array::from_fn(|j| uniform(0.8 * set.input_lo[j], 0.8 * set.input_hi[j]));
+        let n_obs = case % 3;
+        let obstacles: Vec<Obstacle> = (0..n_obs)
+            .map(|_| Obstacle {
+                s_o: uniform(8.0, 30.0),
+                y_o: uniform(-1.2, 1.2),
+                a_o: uniform(2.0, 5.0),
+                b_o: uniform(0.8, 2.0),
+            })
+            .collect();
+        let preview = vec![uniform(-0.05, 0.05); 16];
+        let plan = |solver| {
+            let st = MpcSettings {
+                mode: SqpMode::Converged,
+                qp_solver: solver,
+                ..MpcSettings::default()
+            };
+            Mpc::new(set.clone(), st)
+                .unwrap()
+                .step(&xi, &u_prev, &obstacles, &preview)
+                .unwrap()
+        };
+        let (a, b) = (plan(QpSolver::Clarabel), plan(QpSolver::DualActiveSet));
+        assert!(
+            !matches!(b.status, PlanStatus::Fallback(_)),
+            "case {case}: {:?}",
+            b.status
+        );
+        if a.status != PlanStatus::Converged || b.status != PlanStatus::Converged {
+            continue; // a non-convex obstacle can send the two SQPs to different local optima
+        }
+        let rel = (a.cost - b.cost).abs() / a.cost.abs().max(1.0);
+        assert!(rel < 1e-5, "case {case}: cost {} vs {}", a.cost, b.cost);
+        check_constraints(&set, &b, &u_prev);
+        compared += 1;
+    }
+    assert!(
+        compared >= 30,
+        "only {compared} of 40 cases converged on both"
+    );
+}
