@@ -49,7 +49,7 @@ import numpy as np
 from scipy.spatial import ConvexHull
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from compare_polytope import print_aligned, run_ours  # noqa: E402  (same JSON-line protocol)
+from compare_polytope import fmt_ms, fmt_ratio, print_aligned, run_ours  # noqa: E402  (same JSON-line protocol)
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 DEFAULT_BIN = os.path.join(ROOT, "target", "release", "examples", "mrpi_timing")
@@ -203,20 +203,6 @@ def rel_diff(o, p):
     return float(np.max(np.abs(ho - hp) / np.abs(ho)))
 
 
-def fmt_ms(r):
-    if r is None:
-        return "-"
-    if not r.get("ok"):
-        return "timeout" if r.get("timeout") else "FAIL"
-    return f"{1e3 * r['median_s']:.3g}"
-
-
-def fmt_ratio(o, p):
-    if o is None or p is None or not o.get("ok") or not p.get("ok") or o["median_s"] <= 0:
-        return "-"
-    return f"{p['median_s'] / o['median_s']:.3g}"
-
-
 def print_table(rows):
     hdr = ["case", "eps", "s ours/expl/impl", "ours ms", "explicit ms", "expl/ours", "implicit ms",
            "impl/ours", "reldiff expl", "reldiff impl", "V expl"]
@@ -224,8 +210,8 @@ def print_table(rows):
     for r in rows:
         o, e, i = r["ours"], r["explicit"], r["implicit"]
         rd = [("-" if x is None else f"{x:.1e}" + ("" if x <= REL_TOL else " NO")) for x in (r["reldiff_explicit"], r["reldiff_implicit"])]
-        table.append([r["case"], f"{r['epsilon']:g}", "/".join(str(x["s"]) if x and x.get("ok") else "-" for x in (o, e, i)), fmt_ms(o), fmt_ms(e),
-                      fmt_ratio(o, e), fmt_ms(i), fmt_ratio(o, i), rd[0], rd[1],
+        table.append([r["case"], f"{r['epsilon']:g}", "/".join(str(x["s"]) if x and x.get("ok") else "-" for x in (o, e, i)), fmt_ms(o, ".3g"), fmt_ms(e, ".3g"),
+                      fmt_ratio(e, o), fmt_ms(i, ".3g"), fmt_ratio(i, o), rd[0], rd[1],
                       str(e["n_vertices"]) if e and e.get("ok") else "-"])
     print_aligned(table)
 

@@ -335,18 +335,20 @@ def run_ours(binary, path, reps, timeout):
 # table
 
 
-def fmt_ms(r):
+def fmt_ms(r, spec=".2f"):
+    """A result's median in ms, or why there is none (also used by compare_mrpi.py)."""
     if r is None:
         return "-"
     if not r.get("ok"):
         return "timeout" if r.get("timeout") else "FAIL"
-    return f"{1e3 * r['median_s']:.2f}"
+    return format(1e3 * r["median_s"], spec)
 
 
-def fmt_ratio(o, p):
-    if o is None or p is None or not o.get("ok") or not p.get("ok") or p["median_s"] <= 0:
+def fmt_ratio(num, den):
+    """median(num) / median(den), or "-" when either is missing (also used by compare_mrpi.py)."""
+    if num is None or den is None or not num.get("ok") or not den.get("ok") or den["median_s"] <= 0:
         return "-"
-    return f"{o['median_s'] / p['median_s']:.3g}"
+    return f"{num['median_s'] / den['median_s']:.3g}"
 
 
 def counts_str(r):

@@ -15,6 +15,16 @@ def warn(msg):
     print("WARNING: " + msg, file=sys.stderr)
 
 
+def exit_status():
+    """Print the warnings collected so far; 1 if there were any (the generator's exit status)."""
+    if not WARNINGS:
+        return 0
+    print("%d WARNING(s):" % len(WARNINGS))
+    for w in WARNINGS:
+        print("  " + w)
+    return 1
+
+
 def mat(x):
     """numpy 2-D array -> list of rows of Python floats (full precision)."""
     x = np.asarray(x, dtype=float)

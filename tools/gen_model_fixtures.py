@@ -34,7 +34,7 @@ import scipy.linalg as sla
 from scipy.signal import cont2discrete
 
 FORMAT = {"format": "tubesynth-fixture", "version": 1}
-from fixture_io import WARNINGS, mat, warn, write  # noqa: E402  (tools/ is on the path)
+from fixture_io import exit_status, mat, warn, write  # noqa: E402  (tools/ is on the path)
 
 
 # ---------------------------------------------------------------------------
@@ -327,12 +327,7 @@ def main():
     ne = gen_expm(outdir)
     nd, nu = gen_dare(outdir)
     print("expm: %d cases, dare: %d cases + %d unstabilisable" % (ne, nd, nu))
-    if WARNINGS:
-        print("%d WARNING(s):" % len(WARNINGS))
-        for w in WARNINGS:
-            print("  " + w)
-        return 1
-    return 0
+    return exit_status()
 
 
 if __name__ == "__main__":

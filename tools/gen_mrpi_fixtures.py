@@ -44,7 +44,7 @@ FORMAT = {"format": "tubesynth-fixture", "version": 1}
 TAIL_REL = 1e-12   # target: tail bound <= TAIL_REL * lower in every direction
 WIDEN = 1e-13      # relative widening of lower/upper for float rounding
 BETA_MARGIN = 1e-9  # added to computed contraction factors (rounding in A^s)
-from fixture_io import WARNINGS, mat, warn, write  # noqa: E402  (tools/ is on the path)
+from fixture_io import exit_status, mat, warn, write  # noqa: E402  (tools/ is on the path)
 
 
 def spectral_radius(a):
@@ -227,12 +227,7 @@ def main():
                    box_radius_upper=[float(v) for v in hi[:n]])
         write(os.path.join(outdir, name + ".json"), obj)
     print("done in %.1f s" % (time.time() - t0))
-    if WARNINGS:
-        print("%d WARNING(s):" % len(WARNINGS))
-        for w in WARNINGS:
-            print("  " + w)
-        return 1
-    return 0
+    return exit_status()
 
 
 if __name__ == "__main__":
