@@ -161,7 +161,7 @@ fn bad_scenarios_fail_in_one_line_and_write_nothing() {
     let d = common::temp_dir("sim-bad");
     let vehicle = repo("examples/vehicles/gao2014.ron");
     let cases = [
-        ("syntax.ron", "(name: \"x\", ".to_string(), "short.ron"),
+        ("syntax.ron", "(name: \"x\", ".to_string(), "syntax.ron"),
         (
             "nan.ron",
             format!(
@@ -190,7 +190,7 @@ fn bad_scenarios_fail_in_one_line_and_write_nothing() {
         let (code, _, err) = simulate(&d, &[file, "-o", "res"]);
         assert_eq!(code, Some(1), "{file}: {err}");
         assert_eq!(err.trim().lines().count(), 1, "{file}: {err}");
-        assert!(err.contains(needle) || err.contains(file), "{file}: {err}");
+        assert!(err.contains(needle), "{file}: {err}");
         assert!(!d.join("res").exists(), "{file} wrote output");
     }
 }

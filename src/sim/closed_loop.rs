@@ -178,11 +178,8 @@ impl Context {
         let w_generators = DMatrix::from_fn(6, m, |i, j| d.generators[i][j]);
         let steps = (scenario.duration_s / set.ts()).round() as usize;
         let params = set.model.model.params;
-        let scale = match scenario.disturbance {
-            super::scenario::Disturbance::None => 0.0,
-            super::scenario::Disturbance::Uniform(f) => f,
-        };
-        let guarantee_applies = scenario.plant == PlantChoice::Model && scale <= 1.0;
+        let guarantee_applies =
+            scenario.plant == PlantChoice::Model && scenario.disturbance.scale() <= 1.0;
         Ok(Self {
             guarantee_applies,
             nominal_set: untightened(&set),
@@ -210,10 +207,7 @@ impl Context {
     /// The draws of trial `i` (seed + i).
     pub fn realisation(&self, trial: usize) -> Realisation {
         let mut noise = super::noise::Noise::new(self.scenario.seed.wrapping_add(trial as u64));
-        let scale = match self.scenario.disturbance {
-            super::scenario::Disturbance::None => 0.0,
-            super::scenario::Disturbance::Uniform(f) => f,
-        };
+        let scale = self.scenario.disturbance.scale();
         let m = self.w_generators.ncols();
         let w = (0..self.steps)
             .map(|_| {
@@ -336,15 +330,13 @@ impl Context {
             }
             let cog = check(&mut r, &xi);
             r.path.push(cog);
-            // the error to the plan in effect, before any re-plan
-            let in_tube_before = plan
-                .as_ref()
-                .map(|p| self.contains(&xi, &p.states[age]))
-                .transpose()?;
+            // e ∈ Z, when a re-plan from ξ̄ already had to find out (the LP is the costly part)
+            let mut known_in_tube = None;
             if k % sc.replan_every == 0 {
                 let start = match (controller, sc.replan_from, &plan) {
                     (Controller::Robust, ReplanFrom::Nominal, Some(p)) => {
-                        if in_tube_before == Some(true) {
+                        if self.contains(&xi, &p.states[age])? {
+                            known_in_tube = Some(true);
                             p.states[age]
                         } else {
                             r.reanchors += 1;
@@ -376,7 +368,10 @@ impl Context {
             }
             let p = plan.as_ref().expect("planned at k = 0");
             let (xi_bar, u_bar) = (p.states[age], p.inputs[age]);
-            let e_in = self.contains(&xi, &xi_bar)?;
+            let e_in = match known_in_tube {
+                Some(inside) => inside,
+                None => self.contains(&xi, &xi_bar)?,
+            };
             let e: [f64; 6] = std::array::from_fn(|i| xi[i] - xi_bar[i]);
             r.max_box_ratio = r.max_box_ratio.max(self.containment.box_ratio(&e));
             r.steps += 1;

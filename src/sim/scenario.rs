@@ -114,6 +114,16 @@ pub enum Disturbance {
     Uniform(f64),
 }
 
+impl Disturbance {
+    /// The factor on W_d (0 for none).
+    pub fn scale(&self) -> f64 {
+        match *self {
+            Self::None => 0.0,
+            Self::Uniform(f) => f,
+        }
+    }
+}
+
 /// The true friction coefficient.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub enum Friction {
