@@ -46,3 +46,11 @@ pub fn point_scale<'a>(coords: impl IntoIterator<Item = &'a f64>) -> f64 {
         .fold(0.0_f64, |m, &x| m.max(x.abs()))
         .max(MIN_SCALE)
 }
+
+/// The accuracy promised by vertex enumeration, relative to the set's scale (largest absolute
+/// vertex coordinate): every returned vertex lies within `VENUM_DELTA · scale` (Euclidean) of
+/// an exact vertex of the rows as given, and every exact vertex within it of a returned one.
+/// Ten times [`DIST_TOL`]: exact vertices closer than [`DUP_TOL`] (∞-norm, relative to the
+/// rows' offsets) are returned as one, and the offsets' scale can exceed the vertices' by √n.
+/// See `docs/polytope.md`, "Rounded input".
+pub const VENUM_DELTA: f64 = 10.0 * DIST_TOL;

@@ -113,6 +113,7 @@ pub(super) fn dual_hull(
     c: &DVector<f64>,
     q: usize,
     scale: f64,
+    exact: Option<&HRep>,
 ) -> Result<Canonical> {
     // dual points, with duplicate rows removed (keep the first of each)
     let mut order: Vec<usize> = (0..rows.len()).collect();
@@ -158,7 +159,12 @@ pub(super) fn dual_hull(
     let wscale = w.iter().fold(0.0_f64, |m, x| m.max(x.abs())).max(MIN_SCALE);
     let dframe = affine_frame(&w, DIST_TOL * wscale);
     if dframe.rank() < q {
-        return Err(unbounded_or_degenerate(rows, q)?);
+        // the polar points do not span: unbounded, or too degenerate for the polar hull
+        return match unbounded_or_degenerate(rows, q)? {
+            PolytopeError::Unbounded => Err(PolytopeError::Unbounded),
+            _ => pivot_fallback(rows, &uniq, c, q, scale, exact)
+                .map(|(r, v)| finish(h, frame, rows, r, v, scale)),
+        };
     }
     let wflat: Vec<f64> = w.as_slice().to_vec(); // columns are points: row-major k × q
                                                  // Tolerance relative to the dual scale. (A tighter one, matched to the primal scale, was
@@ -169,9 +175,8 @@ pub(super) fn dual_hull(
                                                  // checks below detect it, and the hull is rebuilt with a larger tolerance, which treats the
                                                  // near-coplanar points as coplanar before slivers form. The refinement on the true rows
                                                  // restores full accuracy of the vertices.
-    let mut last = None;
-    for boost in DUAL_TOL_BOOSTS {
-        match dual_vertices(
+    let attempt = |boost: f64| {
+        dual_vertices(
             rows,
             &uniq,
             &wflat,
@@ -179,15 +184,118 @@ pub(super) fn dual_hull(
             c,
             q,
             DIST_TOL * wscale * boost,
-        ) {
-            Err(e @ PolytopeError::Numerical(_)) => last = Some(e),
-            other => {
-                return other
-                    .map(|(h_rows, vertices)| finish(h, frame, rows, h_rows, vertices, scale))
-            }
+        )
+    };
+    // The polar hull first (fast); if rounding defeats it, the walk over the vertex graph on
+    // the rows themselves; if even that fails, the polar hull with coarser tolerances.
+    let done = |r: (Vec<usize>, Vec<DVector<f64>>)| finish(h, frame, rows, r.0, r.1, scale);
+    match attempt(DUAL_TOL_BOOSTS[0]) {
+        Err(PolytopeError::Numerical(_)) => {}
+        other => return other.map(done),
+    }
+    let mut last = match pivot_fallback(rows, &uniq, c, q, scale, exact) {
+        Err(e @ PolytopeError::Numerical(_)) => e,
+        other => return other.map(done),
+    };
+    for &boost in &DUAL_TOL_BOOSTS[1..] {
+        match attempt(boost) {
+            Err(e @ PolytopeError::Numerical(_)) => last = e,
+            other => return other.map(done),
         }
     }
-    Err(last.expect("at least one attempt"))
+    Err(last)
+}
+
+/// The vertices by adjacency search ([`super::pivot`]), and the facets among the rows. With
+/// the user's rows (`exact`, full-dimensional sets) the walk runs in the input coordinates on
+/// those very numbers; otherwise on the reduced, normalised rows.
+fn pivot_fallback(
+    rows: &[(usize, DVector<f64>, f64)],
+    uniq: &[usize],
+    c: &DVector<f64>,
+    q: usize,
+    scale: f64,
+    exact: Option<&HRep>,
+) -> Result<(Vec<usize>, Vec<DVector<f64>>)> {
+    let urows: Vec<(&DVector<f64>, f64)> = uniq.iter().map(|&k| (&rows[k].1, rows[k].2)).collect();
+    let (verts, active) = match exact.filter(|e| e.dim() == q) {
+        Some(e) => {
+            let a: Vec<f64> = uniq
+                .iter()
+                .flat_map(|&k| e.a.row(rows[k].0).iter().copied().collect::<Vec<_>>())
+                .collect();
+            let b: Vec<f64> = uniq.iter().map(|&k| e.b[rows[k].0]).collect();
+            let walk_rows = super::pivot::Rows::new(a, b, q, scale);
+            let cx: Vec<f64> = c.iter().map(|x| x * scale).collect();
+            let (v, act) = super::pivot::pivot_vertices(&walk_rows, &cx)?;
+            let v = v
+                .into_iter()
+                .map(|x| DVector::from_iterator(q, x.into_iter().map(|xi| xi / scale)))
+                .collect::<Vec<_>>();
+            (v, act)
+        }
+        None => {
+            let a: Vec<f64> = urows.iter().flat_map(|(r, _)| r.iter().copied()).collect();
+            let b: Vec<f64> = urows.iter().map(|(_, rhs)| *rhs).collect();
+            let walk_rows = super::pivot::Rows::new(a, b, q, 1.0);
+            let (v, act) = super::pivot::pivot_vertices(&walk_rows, c.as_slice())?;
+            (v.into_iter().map(DVector::from_vec).collect(), act)
+        }
+    };
+    // vertices closer than the output's resolution are one; their rows are merged
+    let keep = first_of_duplicates(&verts, DUP_TOL);
+    let mut owner = vec![usize::MAX; verts.len()];
+    for (slot, &i) in keep.iter().enumerate() {
+        owner[i] = slot;
+    }
+    let mut merged: Vec<Vec<usize>> = keep.iter().map(|&i| active[i].clone()).collect();
+    for i in 0..verts.len() {
+        if owner[i] == usize::MAX {
+            let j = (0..keep.len())
+                .min_by(|&a, &b| {
+                    let da = (&verts[keep[a]] - &verts[i]).amax();
+                    let db = (&verts[keep[b]] - &verts[i]).amax();
+                    da.total_cmp(&db)
+                })
+                .expect("a kept vertex");
+            merged[j].extend_from_slice(&active[i]);
+        }
+    }
+    for m in &mut merged {
+        m.sort_unstable();
+        m.dedup();
+    }
+    let verts: Vec<DVector<f64>> = keep.iter().map(|&i| verts[i].clone()).collect();
+    facets_from_incidence(&urows, uniq, verts, &merged, q)
+}
+
+/// The rows whose vertices span a (q − 1)-flat are the facets; fewer than q + 1 of either is a
+/// failure.
+fn facets_from_incidence(
+    urows: &[(&DVector<f64>, f64)],
+    uniq: &[usize],
+    verts_red: Vec<DVector<f64>>,
+    active_of: &[Vec<usize>],
+    q: usize,
+) -> Result<(Vec<usize>, Vec<DVector<f64>>)> {
+    let mut on_row: Vec<Vec<usize>> = vec![Vec::new(); urows.len()];
+    for (vi, act) in active_of.iter().enumerate() {
+        for &r in act {
+            on_row[r].push(vi);
+        }
+    }
+    let irredundant: Vec<usize> = (0..urows.len())
+        .filter(|&r| spans_flat(&on_row[r], &verts_red, q))
+        .map(|r| uniq[r])
+        .collect();
+    if irredundant.len() < q + 1 || verts_red.len() < q + 1 {
+        return Err(PolytopeError::Numerical(format!(
+            "vertex enumeration found {} facets and {} vertices of a {q}-D polytope",
+            irredundant.len(),
+            verts_red.len()
+        )));
+    }
+    Ok((irredundant, verts_red))
 }
 
 /// Tolerance multipliers of the successive dual-hull attempts.
@@ -243,34 +351,37 @@ pub(super) fn dual_vertices(
         if !full_rank(active.iter().map(|&i| urows[i].0.as_slice()), q) {
             continue; // not a vertex: a point inside a face
         }
+        if active.len() > q {
+            // rows that only nearly meet are a cluster of exact vertices, which a polar facet
+            // cannot resolve: the walk on the rows does
+            let spread = active
+                .iter()
+                .map(|&i| (urows[i].0.dot(&y) - urows[i].1).abs())
+                .fold(0.0_f64, f64::max);
+            if spread > DIST_TOL {
+                return Err(PolytopeError::Numerical(format!(
+                    "{} rows meet only within {spread:.1e} (relative): a cluster of vertices",
+                    active.len()
+                )));
+            }
+        }
         verts_red.push(y);
         active_of.push(active);
     }
-    // a dual facet split in two by rounding yields two copies of one vertex: keep the first
+    // a dual facet split in two by rounding yields two copies of one vertex: keep the first;
+    // copies further apart than the distance tolerance are distinct vertices of a cluster
     let keep = first_of_duplicates(&verts_red, VERTEX_MERGE_TOL);
+    if first_of_duplicates(&verts_red, DIST_TOL).len() != keep.len() {
+        return Err(PolytopeError::Numerical(
+            "distinct vertices closer than the merge tolerance: a cluster of vertices".into(),
+        ));
+    }
     let verts_red: Vec<DVector<f64>> = keep.iter().map(|&i| verts_red[i].clone()).collect();
     let active_of: Vec<Vec<usize>> = keep
         .iter()
         .map(|&i| std::mem::take(&mut active_of[i]))
         .collect();
-    let mut on_row: Vec<Vec<usize>> = vec![Vec::new(); urows.len()];
-    for (vi, act) in active_of.iter().enumerate() {
-        for &r in act {
-            on_row[r].push(vi);
-        }
-    }
-    let irredundant: Vec<usize> = (0..urows.len())
-        .filter(|&r| spans_flat(&on_row[r], &verts_red, q))
-        .map(|r| uniq[r])
-        .collect();
-    if irredundant.len() < q + 1 || verts_red.len() < q + 1 {
-        return Err(PolytopeError::Numerical(format!(
-            "vertex enumeration found {} facets and {} vertices of a {q}-D polytope",
-            irredundant.len(),
-            verts_red.len()
-        )));
-    }
-    Ok((irredundant, verts_red))
+    facets_from_incidence(&urows, uniq, verts_red, &active_of, q)
 }
 
 pub(super) fn finish(

@@ -16,8 +16,10 @@
 //! it, R the distance from c to the farthest vertex; the rows are rescaled to max |bᵢ| = 1
 //! first, so R is of order 1 unless the set is very thin.
 
+mod dd;
 mod dual;
 mod implicit;
+mod pivot;
 mod rescale;
 
 use super::affine::{orthonormal_complement, AffineFrame};
@@ -33,14 +35,22 @@ use rescale::*;
 
 /// Canonical form of an H-set, or `Err(Unbounded)`.
 pub fn canonical_from_h(h: &HRep) -> Result<Canonical> {
-    canonical_inner(h, true)
+    canonical_inner(h, true, Some(h))
 }
 
-pub(super) fn canonical_inner(h: &HRep, may_rescale: bool) -> Result<Canonical> {
+/// `exact`: the rows exactly as the user gave them, when they describe the same set as `h` row
+/// for row (the fallback of [`pivot`] then works on them rather than on their rounded
+/// normalisation).
+pub(super) fn canonical_inner(
+    h: &HRep,
+    may_rescale: bool,
+    exact: Option<&HRep>,
+) -> Result<Canonical> {
     let mut h = normalise(h)?;
+    let mut exact = exact.filter(|e| e.n_eq() == 0 && e.n_ineq() == h.n_ineq() && h.n_eq() == 0);
     let n = h.dim();
     for _ in 0..=n + 1 {
-        let outcome = match step(&h) {
+        let outcome = match step(&h, exact.take()) {
             // badly scaled sets (nearly parallel rows whose vertices lie far beyond the rows'
             // offsets) defeat the dual's tolerances: convert them in box-scaled coordinates
             Err(e @ PolytopeError::Numerical(_)) if may_rescale => {
@@ -171,7 +181,7 @@ pub(super) fn solve_equalities(
     })
 }
 
-pub(super) fn step(h: &HRep) -> Result<Step> {
+pub(super) fn step(h: &HRep, exact: Option<&HRep>) -> Result<Step> {
     let n = h.dim();
     let scale0 =
         h.b.iter()
@@ -238,7 +248,8 @@ pub(super) fn step(h: &HRep) -> Result<Step> {
     if t <= FLAT_TOL {
         return implicit_equalities(&rows, q).map(Step::Thin);
     }
-    dual_hull(h, &frame, &rows, &y, q, scale).map(|c| Step::Done(Box::new(c)))
+    let exact = exact.filter(|_| h.n_eq() == 0);
+    dual_hull(h, &frame, &rows, &y, q, scale, exact).map(|c| Step::Done(Box::new(c)))
 }
 
 pub(super) fn point(n: usize, frame: AffineFrame) -> Canonical {

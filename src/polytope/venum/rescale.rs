@@ -57,7 +57,7 @@ pub(super) fn rescaled(h: &HRep) -> Result<Option<Canonical>> {
         ae: scale_cols(&h.ae),
         be: &h.be - &h.ae * &m,
     };
-    let cz = canonical_inner(&hz, false)?;
+    let cz = canonical_inner(&hz, false, None)?;
     if cz.is_empty() {
         return Ok(Some(Canonical::empty(n)));
     }

@@ -1,0 +1,755 @@
+//! Vertex enumeration by adjacency search in double-double arithmetic: the path that answers
+//! when the polar hull cannot.
+//!
+//! The polar method of [`super::dual`] decides every vertex through orientation tests on the
+//! points aᵢ/sᵢ. Rows given with 9 significant digits (H-forms from MPT3, CSV files, other
+//! tools) defeat it. A vertex of a simplicial polytope's H-form lies on many facets; rounding
+//! splits it into a cluster of exact vertices 1e-11 to 1e-5 apart, and every edge that lies on
+//! more than q − 1 facets into a sliver whose exact vertices sit anywhere along the edge, each
+//! the meeting point of rows that are independent only by 1e-10. The polar points of such
+//! data are coplanar to within the rounding, and f64 cannot decide their orientation. This
+//! module decides everything on the rows as given, in double-double arithmetic (about 32
+//! digits, [`super::dd`]), where a feature of 1e-10 in rows of condition 1e10 is still resolved
+//! by twelve digits.
+//!
+//! **The walk**, in the coordinates of the rows it is given (the input coordinates when the
+//! set is full-dimensional, so the rows are the user's exact binary numbers):
+//!
+//! 1. *First vertex.* From the interior point c, move along a direction in the null space of
+//!    the rows hit so far until a row stops the move; after q moves the q rows hit are
+//!    independent, and their exact intersection is a vertex.
+//! 2. *Edges.* A row is active at a vertex v when its slack bᵢ − aᵢ·v is at most
+//!    [`PIVOT_ACTIVE_TOL`] (relative). At a simple vertex (q active rows B) the edges leave
+//!    along the columns of −B⁻¹. At a degenerate one (more active rows) the edges are the
+//!    extreme rays of the cone K = {d : aᵢ·d ≤ 0, i active}: the vertices of its section
+//!    {d ∈ K : g·d = −1}, g = Σ aᵢ/‖aᵢ‖ (bounded, since K is pointed), found by the ordinary
+//!    conversion one dimension lower. Each ray names q − 1 independent rows that stay tight
+//!    along it; their exact common line is the edge.
+//! 3. *Ratio test.* Along the edge's line, the feasible interval [t_lo, t_hi] over all rows;
+//!    the far end is the next vertex, recomputed as the exact solution of the edge's rows and
+//!    the entering row. Every vertex returned is a basic solution of the rows, verified
+//!    feasible in double-double.
+//! 4. *Identity.* Two vertices closer than [`PIVOT_MERGE_TOL`] (∞-norm, relative) are one.
+//!    Every edge leaves a vertex over at least the active tolerance (a row that is not active
+//!    has a slack above it), so a walk never merges a vertex with its own neighbour.
+//!
+//! The vertex graph of a polytope is connected, so the walk reaches every vertex.
+//!
+//! **Cost.** Every decision is first taken in f64 with a rigorous error bound (a dot product
+//! of q terms is within (q + 3)·ε·(|bᵢ| + Σ|aᵢⱼxⱼ|) of its exact value); only the rows the
+//! bound cannot decide, the near-ties of a ratio test and the near-active rows, are
+//! evaluated in double-double. Each vertex costs O(q·m) f64 operations per edge and a few
+//! q × q double-double solves, against the polar hull's near-linear time, which is why the
+//! walk is the fallback and not the first choice.
+
+use super::canonical_inner;
+use super::dd::Dd;
+use crate::polytope::error::{PolytopeError, Result};
+use crate::polytope::hrep::HRep;
+use nalgebra::{DMatrix, DVector};
+use std::collections::{BTreeMap, VecDeque};
+
+/// A row is active at a point when its slack is at most this, relative to the row's norm and
+/// the set's scale. Exact vertices closer than about this are merged. Double-double rounding
+/// in a basic solution of condition κ is about 1e-32·κ, far below it for any κ < 1e12.
+pub const PIVOT_ACTIVE_TOL: f64 = 1e-18;
+
+/// Two vertices closer than this (∞-norm, relative to the scale) are one: half the active
+/// tolerance, so an edge, at least the active tolerance long, never ends where it started.
+pub const PIVOT_MERGE_TOL: f64 = 0.5 * PIVOT_ACTIVE_TOL;
+
+/// A row whose exact aᵢ·d is within this (relative to ‖aᵢ‖‖d‖) of zero is parallel to the edge:
+/// exactly degenerate rows, whose double-double residue is about 1e-32.
+const PARALLEL_DD: f64 = 1e-24;
+
+/// A unit ray of a degenerate cone (found in f64) keeps the rows with |âᵢ·d| at most this as
+/// tight along it.
+const RAY_TIGHT: f64 = 1e-11;
+
+/// The walk stops with [`PolytopeError::TooLarge`] beyond this many vertices.
+pub const MAX_PIVOT_VERTICES: usize = 2_000_000;
+
+/// The rows, row-major, with right-hand sides and norms.
+pub(super) struct Rows {
+    q: usize,
+    a: Vec<f64>,
+    b: Vec<f64>,
+    norm: Vec<f64>,
+    /// Absolute slack tolerance per row: `PIVOT_ACTIVE_TOL · ‖aᵢ‖ · scale`.
+    tol: Vec<f64>,
+    scale: f64,
+    /// (q + 3)·ε: the relative error bound of an f64 dot product with q terms, with margin.
+    gamma: f64,
+}
+
+/// How a row stands at a point.
+enum Standing {
+    Inactive,
+    Active,
+    Violated,
+}
+
+impl Rows {
+    /// Rows `aᵢ·x ≤ bᵢ` (`a` row-major, m × q) of a set of size `scale`.
+    pub(super) fn new(a: Vec<f64>, b: Vec<f64>, q: usize, scale: f64) -> Self {
+        let norm: Vec<f64> = a
+            .chunks_exact(q)
+            .map(|r| r.iter().map(|x| x * x).sum::<f64>().sqrt())
+            .collect();
+        let tol = norm.iter().map(|n| PIVOT_ACTIVE_TOL * n * scale).collect();
+        Self {
+            q,
+            a,
+            b,
+            norm,
+            tol,
+            scale,
+            gamma: (q as f64 + 3.0) * f64::EPSILON,
+        }
+    }
+    fn len(&self) -> usize {
+        self.b.len()
+    }
+    fn row(&self, i: usize) -> &[f64] {
+        &self.a[i * self.q..(i + 1) * self.q]
+    }
+    /// Exact (double-double) aᵢ·x.
+    fn dot(&self, i: usize, x: &[Dd]) -> Dd {
+        let mut s = Dd::ZERO;
+        for (a, xj) in self.row(i).iter().zip(x) {
+            s += xj.mul_f64(*a);
+        }
+        s
+    }
+    fn slack(&self, i: usize, x: &[Dd]) -> Dd {
+        Dd::from(self.b[i]) - self.dot(i, x)
+    }
+    /// f64 aᵢ·x and its error bound (x given by its leading parts).
+    fn dot_f64(&self, i: usize, x: &[f64]) -> (f64, f64) {
+        let (mut s, mut m) = (0.0, 0.0);
+        for (a, xj) in self.row(i).iter().zip(x) {
+            let p = a * xj;
+            s += p;
+            m += p.abs();
+        }
+        (s, self.gamma * m)
+    }
+    fn standing(&self, i: usize, x: &[Dd], xf: &[f64]) -> Standing {
+        let (ax, e) = self.dot_f64(i, xf);
+        let s = self.b[i] - ax;
+        let e = e + self.gamma * self.b[i].abs();
+        let tol = self.tol[i];
+        if s - e > tol {
+            return Standing::Inactive;
+        }
+        if s + e < -tol {
+            return Standing::Violated;
+        }
+        let exact = self.slack(i, x);
+        if exact.gt(tol) {
+            Standing::Inactive
+        } else if exact.lt(-tol) {
+            Standing::Violated
+        } else {
+            Standing::Active
+        }
+    }
+    /// The active rows at x, or None if x violates a row.
+    fn active_if_feasible(&self, x: &[Dd]) -> Option<Vec<usize>> {
+        let xf: Vec<f64> = x.iter().map(|v| v.hi).collect();
+        let mut act = Vec::new();
+        for i in 0..self.len() {
+            match self.standing(i, x, &xf) {
+                Standing::Inactive => {}
+                Standing::Active => act.push(i),
+                Standing::Violated => return None,
+            }
+        }
+        Some(act)
+    }
+    /// The exact solution of `M x = r`, M made of the rows `idx` and the extra f64 rows.
+    fn solve(&self, idx: &[usize], extra: &[&[f64]], rhs: &[Dd]) -> Option<Vec<Dd>> {
+        let mut m: Vec<Dd> = Vec::with_capacity(self.q * self.q);
+        for &i in idx {
+            m.extend(self.row(i).iter().map(|&x| Dd::from(x)));
+        }
+        for r in extra {
+            m.extend(r.iter().map(|&x| Dd::from(x)));
+        }
+        let lu = LuDd::new(m, self.q)?;
+        lu.solve(rhs.to_vec())
+    }
+    fn basic_solution(&self, idx: &[usize]) -> Option<Vec<Dd>> {
+        let rhs: Vec<Dd> = idx.iter().map(|&i| Dd::from(self.b[i])).collect();
+        self.solve(idx, &[], &rhs)
+    }
+}
+
+/// LU factors with partial pivoting in double-double (q × q, row-major).
+struct LuDd {
+    q: usize,
+    m: Vec<Dd>,
+    perm: Vec<usize>,
+}
+
+impl LuDd {
+    fn new(mut m: Vec<Dd>, q: usize) -> Option<Self> {
+        let big = m.iter().fold(0.0_f64, |b, x| b.max(x.hi.abs()));
+        let mut perm: Vec<usize> = (0..q).collect();
+        for col in 0..q {
+            let p = (col..q)
+                .max_by(|&i, &j| m[i * q + col].hi.abs().total_cmp(&m[j * q + col].hi.abs()))?;
+            if m[p * q + col].hi.abs() <= f64::MIN_POSITIVE.max(big * 1e-30) {
+                return None;
+            }
+            if p != col {
+                for j in 0..q {
+                    m.swap(p * q + j, col * q + j);
+                }
+                perm.swap(p, col);
+            }
+            let piv = m[col * q + col];
+            for i in col + 1..q {
+                let f = m[i * q + col].div(piv);
+                m[i * q + col] = f;
+                if f.hi == 0.0 {
+                    continue;
+                }
+                for j in col + 1..q {
+                    let v = m[col * q + j];
+                    m[i * q + j] -= f * v;
+                }
+            }
+        }
+        Some(Self { q, m, perm })
+    }
+    fn solve(&self, rhs: Vec<Dd>) -> Option<Vec<Dd>> {
+        let q = self.q;
+        let mut x: Vec<Dd> = self.perm.iter().map(|&p| rhs[p]).collect();
+        for i in 0..q {
+            for j in 0..i {
+                let v = x[j];
+                x[i] -= self.m[i * q + j] * v;
+            }
+        }
+        for i in (0..q).rev() {
+            let mut s = x[i];
+            for (j, xj) in x.iter().enumerate().skip(i + 1) {
+                s -= self.m[i * q + j] * *xj;
+            }
+            x[i] = s.div(self.m[i * q + i]);
+        }
+        x.iter().all(|v| v.hi.is_finite()).then_some(x)
+    }
+}
+
+/// An edge leaving a vertex: q − 1 independent rows whose common line it lies on, an
+/// approximate direction (f64) that orients it, and the exact direction when it is known.
+struct Edge {
+    basis: Vec<usize>,
+    dir: Vec<f64>,
+    exact: Option<Vec<Dd>>,
+}
+
+/// Vertices (in the rows' coordinates, rounded to f64) and the rows active at each, by
+/// adjacency search from the interior point `c`.
+/// Vertices in f64 and, for each, the rows active at it.
+pub(super) type VerticesAndRows = (Vec<Vec<f64>>, Vec<Vec<usize>>);
+
+pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> {
+    let start = first_vertex(rows, c)?;
+    let mut index = VertexIndex::new(rows.q, rows.scale);
+    let mut verts: Vec<Vec<Dd>> = Vec::new();
+    let mut active: Vec<Vec<usize>> = Vec::new();
+    let mut queue = VecDeque::new();
+    let act = rows
+        .active_if_feasible(&start)
+        .ok_or_else(|| PolytopeError::Numerical("the first vertex violates a row".into()))?;
+    index.insert(&start, 0);
+    active.push(act);
+    verts.push(start);
+    queue.push_back(0usize);
+    while let Some(v) = queue.pop_front() {
+        for edge in edges_at(rows, &verts[v], &active[v])? {
+            let Some(y) = walk(rows, &verts[v], &edge)? else {
+                continue;
+            };
+            if index.find(&y, &verts).is_some() {
+                continue;
+            }
+            let Some(act) = rows.active_if_feasible(&y) else {
+                continue; // the edge's line leaves the set before it reaches y
+            };
+            let id = verts.len();
+            if id >= MAX_PIVOT_VERTICES {
+                return Err(PolytopeError::TooLarge {
+                    what: "vertex enumeration".into(),
+                    needed: id + 1,
+                    limit: MAX_PIVOT_VERTICES,
+                });
+            }
+            index.insert(&y, id);
+            active.push(act);
+            verts.push(y);
+            queue.push_back(id);
+        }
+    }
+    let verts = verts
+        .into_iter()
+        .map(|v| v.iter().map(|x| x.to_f64()).collect())
+        .collect();
+    Ok((verts, active))
+}
+
+/// Ray shooting from the interior point: q moves, each exactly in the null space of the rows
+/// hit so far (a q × q double-double solve), each stopped by the exact first row hit, so the
+/// vertex reached is feasible to double-double rounding.
+fn first_vertex(rows: &Rows, c: &[f64]) -> Result<Vec<Dd>> {
+    let q = rows.q;
+    let mut y: Vec<Dd> = c.iter().map(|&x| Dd::from(x)).collect();
+    let mut tight: Vec<usize> = Vec::new();
+    let mut basis: Vec<Vec<f64>> = Vec::new(); // orthonormal basis of the tight rows' span
+    for step in 0..q {
+        // the complement of the tight rows' span, in f64: any basis of it will do, since only
+        // the tight rows must be met exactly
+        let mut comp: Vec<Vec<f64>> = Vec::new();
+        let mut span = basis.clone();
+        for k in 0..(q - step) {
+            let g = free_direction(&span, q, step * q + k);
+            span.push(g.clone());
+            comp.push(g);
+        }
+        let extra: Vec<&[f64]> = comp.iter().map(|v| v.as_slice()).collect();
+        let mut rhs = vec![Dd::ZERO; q];
+        rhs[step] = Dd::from(1.0);
+        let Some(d) = rows.solve(&tight, &extra, &rhs) else {
+            return Err(PolytopeError::Numerical(
+                "ray shooting lost its rank".into(),
+            ));
+        };
+        let neg: Vec<Dd> = d.iter().map(|x| -*x).collect();
+        let hit = ratio_test(rows, &y, &d, &tight)
+            .map(|h| (h, d.clone()))
+            .or_else(|| ratio_test(rows, &y, &neg, &tight).map(|h| (h, neg.clone())));
+        let Some(((k, t), d)) = hit else {
+            return Err(PolytopeError::Unbounded);
+        };
+        for (yj, dj) in y.iter_mut().zip(&d) {
+            *yj += t * *dj;
+        }
+        tight.push(k);
+        let mut r: Vec<f64> = rows.row(k).iter().map(|x| x / rows.norm[k]).collect();
+        orthogonalise(&mut r, &basis);
+        let nr = norm(&r);
+        r.iter_mut().for_each(|x| *x /= nr);
+        basis.push(r);
+    }
+    rows.basic_solution(&tight)
+        .ok_or_else(|| PolytopeError::Numerical("the first vertex's rows are dependent".into()))
+}
+
+fn orthogonalise(r: &mut [f64], basis: &[Vec<f64>]) {
+    for _ in 0..2 {
+        for b in basis {
+            let s: f64 = b.iter().zip(r.iter()).map(|(x, y)| x * y).sum();
+            r.iter_mut().zip(b).for_each(|(x, y)| *x -= s * y);
+        }
+    }
+}
+
+/// A unit direction orthogonal to `basis`: the first of a fixed sequence of generic vectors
+/// whose projection keeps at least a third of its length.
+fn free_direction(basis: &[Vec<f64>], q: usize, step: usize) -> Vec<f64> {
+    let mut best: Option<(f64, Vec<f64>)> = None;
+    for k in 0..(q + 8) {
+        // a deterministic, generic sequence (fractional parts of multiples of √2 and √3)
+        let g: Vec<f64> = (0..q)
+            .map(|j| {
+                let x = ((step * 31 + k * 7 + j + 1) as f64) * std::f64::consts::SQRT_2
+                    + (j as f64) * 1.732_050_807_568_877_2;
+                x.fract() - 0.5
+            })
+            .collect();
+        let mut r = g.clone();
+        orthogonalise(&mut r, basis);
+        let ratio = norm(&r) / norm(&g);
+        if best.as_ref().is_none_or(|(b, _)| ratio > *b) {
+            best = Some((ratio, r));
+        }
+        if ratio > 1.0 / 3.0 {
+            break;
+        }
+    }
+    let (_, mut r) = best.expect("at least one candidate");
+    let nr = norm(&r);
+    r.iter_mut().for_each(|x| *x /= nr);
+    r
+}
+
+/// The edges leaving a vertex with active rows `act`.
+fn edges_at(rows: &Rows, _y: &[Dd], act: &[usize]) -> Result<Vec<Edge>> {
+    let q = rows.q;
+    if act.len() == q {
+        let m: Vec<Dd> = act
+            .iter()
+            .flat_map(|&i| rows.row(i).iter().map(|&x| Dd::from(x)))
+            .collect();
+        if let Some(lu) = LuDd::new(m, q) {
+            let mut edges = Vec::with_capacity(q);
+            for j in 0..q {
+                let mut e = vec![Dd::ZERO; q];
+                e[j] = Dd::from(-1.0);
+                let Some(d) = lu.solve(e) else { continue };
+                edges.push(Edge {
+                    basis: act
+                        .iter()
+                        .enumerate()
+                        .filter(|&(k, _)| k != j)
+                        .map(|(_, &i)| i)
+                        .collect(),
+                    dir: d.iter().map(|x| x.hi).collect(),
+                    exact: Some(d),
+                });
+            }
+            if edges.len() == q {
+                return Ok(edges);
+            }
+        }
+    }
+    if q >= 2 && binomial(act.len(), q - 1) <= EXACT_CONE_SUBSETS {
+        return Ok(cone_edges_exact(rows, act));
+    }
+    cone_edges(rows, act)
+}
+
+/// The extreme rays of {d : aᵢ·d ≤ 0, i ∈ act} by brute force over the (q − 1)-subsets of
+/// the active rows, each ray exact: the null direction of the subset, kept when every other
+/// active row has aᵢ·d ≤ 0 (or ≥ 0, for −d) to double-double accuracy.
+fn cone_edges_exact(rows: &Rows, act: &[usize]) -> Vec<Edge> {
+    let q = rows.q;
+    let mut edges: Vec<Edge> = Vec::new();
+    let mut subset: Vec<usize> = (0..q - 1).collect();
+    loop {
+        let basis: Vec<usize> = subset.iter().map(|&k| act[k]).collect();
+        if independent_subset(rows, &basis, q - 1).len() == q - 1 {
+            let span: Vec<Vec<f64>> = {
+                let mut b: Vec<Vec<f64>> = Vec::new();
+                for &i in &basis {
+                    let mut r: Vec<f64> = rows.row(i).iter().map(|x| x / rows.norm[i]).collect();
+                    orthogonalise(&mut r, &b);
+                    let nr = norm(&r);
+                    r.iter_mut().for_each(|x| *x /= nr);
+                    b.push(r);
+                }
+                b
+            };
+            let g = free_direction(&span, q, 0);
+            let mut unit = vec![Dd::ZERO; q];
+            unit[q - 1] = Dd::from(1.0);
+            if let Some(d) = rows.solve(&basis, &[&g], &unit) {
+                let dn = norm(&d.iter().map(|x| x.hi).collect::<Vec<_>>());
+                let (mut pos, mut neg) = (true, true);
+                for &i in act.iter().filter(|i| !basis.contains(i)) {
+                    let rd = rows.dot(i, &d);
+                    let tiny = PARALLEL_DD * rows.norm[i] * dn;
+                    pos &= !rd.gt(tiny);
+                    neg &= !rd.lt(-tiny);
+                }
+                for (ok, sign) in [(pos, 1.0), (neg, -1.0)] {
+                    if !ok || (pos && neg) {
+                        continue;
+                    }
+                    let dd: Vec<Dd> = d.iter().map(|x| x.mul_f64(sign)).collect();
+                    let dir: Vec<f64> = dd.iter().map(|x| x.hi / dn).collect();
+                    let seen = edges
+                        .iter()
+                        .any(|e| e.dir.iter().zip(&dir).all(|(a, b)| (a - b).abs() <= 1e-12));
+                    if !seen {
+                        edges.push(Edge {
+                            basis: basis.clone(),
+                            dir,
+                            exact: Some(dd),
+                        });
+                    }
+                }
+            }
+        }
+        // next subset in lexicographic order
+        let k = act.len();
+        let mut i = q - 1;
+        loop {
+            if i == 0 {
+                return edges;
+            }
+            i -= 1;
+            if subset[i] < k - (q - 1) + i {
+                subset[i] += 1;
+                for j in i + 1..q - 1 {
+                    subset[j] = subset[j - 1] + 1;
+                }
+                break;
+            }
+        }
+    }
+}
+
+/// The number of (q − 1)-subsets below which a degenerate cone is enumerated exactly.
+const EXACT_CONE_SUBSETS: u64 = 4096;
+
+fn binomial(n: usize, k: usize) -> u64 {
+    let mut c: u64 = 1;
+    for i in 0..k as u64 {
+        c = c.saturating_mul(n as u64 - i) / (i + 1);
+    }
+    c
+}
+
+/// The extreme rays of {d : aᵢ·d ≤ 0, i ∈ act}, as the vertices of its section by g·d = −1.
+fn cone_edges(rows: &Rows, act: &[usize]) -> Result<Vec<Edge>> {
+    let q = rows.q;
+    if q == 1 {
+        // a point on the line: the rays are ±1 wherever a row does not forbid them
+        return Ok([1.0, -1.0]
+            .into_iter()
+            .filter(|s| act.iter().all(|&i| rows.row(i)[0] * s <= 0.0))
+            .map(|s| Edge {
+                basis: vec![],
+                dir: vec![s],
+                exact: Some(vec![Dd::from(s)]),
+            })
+            .collect());
+    }
+    let unit = DMatrix::from_fn(act.len(), q, |i, j| rows.row(act[i])[j] / rows.norm[act[i]]);
+    let mut g = DVector::zeros(q);
+    for i in 0..act.len() {
+        g += unit.row(i).transpose();
+    }
+    let ng = g.norm();
+    if ng <= 1e-12 {
+        return Err(PolytopeError::Numerical(
+            "the active rows at a vertex sum to zero (the cone is not pointed)".into(),
+        ));
+    }
+    let section = HRep::with_equalities(
+        unit.clone(),
+        DVector::zeros(act.len()),
+        DMatrix::from_fn(1, q, |_, j| g[j] / ng),
+        DVector::from_element(1, -1.0),
+    )?;
+    let rays = canonical_inner(&section, true, None)?;
+    let mut edges = Vec::with_capacity(rays.vertices.ncols());
+    for col in rays.vertices.column_iter() {
+        let nd = col.norm();
+        if nd == 0.0 {
+            continue;
+        }
+        let d: Vec<f64> = col.iter().map(|x| x / nd).collect();
+        let tight: Vec<usize> = (0..act.len())
+            .filter(|&k| {
+                unit.row(k)
+                    .iter()
+                    .zip(&d)
+                    .map(|(a, b)| a * b)
+                    .sum::<f64>()
+                    .abs()
+                    <= RAY_TIGHT
+            })
+            .map(|k| act[k])
+            .collect();
+        let basis = independent_subset(rows, &tight, q - 1);
+        if basis.len() == q - 1 {
+            edges.push(Edge {
+                basis,
+                dir: d,
+                exact: None,
+            });
+        }
+    }
+    Ok(edges)
+}
+
+/// The vertex at the far end of an edge from y, or None if the edge's line misses the set.
+fn walk(rows: &Rows, y: &[Dd], e: &Edge) -> Result<Option<Vec<Dd>>> {
+    let q = rows.q;
+    // the line {aᵢ·x = bᵢ, i ∈ basis} exactly: its direction d and a point x0 on it (y itself
+    // when y is a basic solution containing the basis, else the point with dir·x0 = dir·y)
+    let (d, x0) = match &e.exact {
+        Some(d) => (d.clone(), y.to_vec()),
+        None => {
+            let mut unit = vec![Dd::ZERO; q];
+            unit[q - 1] = Dd::from(1.0);
+            let Some(d) = rows.solve(&e.basis, &[&e.dir], &unit) else {
+                return Ok(None);
+            };
+            let mut rhs: Vec<Dd> = e.basis.iter().map(|&i| Dd::from(rows.b[i])).collect();
+            let mut dy = Dd::ZERO;
+            for (a, b) in e.dir.iter().zip(y) {
+                dy += b.mul_f64(*a);
+            }
+            rhs.push(dy);
+            let Some(x0) = rows.solve(&e.basis, &[&e.dir], &rhs) else {
+                return Ok(None);
+            };
+            (d, x0)
+        }
+    };
+    let Some((k, _)) = ratio_test(rows, &x0, &d, &e.basis) else {
+        return Err(PolytopeError::Unbounded);
+    };
+    let mut idx = e.basis.clone();
+    idx.push(k);
+    Ok(rows.basic_solution(&idx))
+}
+
+/// The row that stops x0 + t·d first (t ≥ 0), decided exactly: f64 intervals for every row,
+/// double-double for the rows whose interval reaches the smallest upper bound.
+fn ratio_test(rows: &Rows, x0: &[Dd], d: &[Dd], skip: &[usize]) -> Option<(usize, Dd)> {
+    let xf: Vec<f64> = x0.iter().map(|v| v.hi).collect();
+    let df: Vec<f64> = d.iter().map(|v| v.hi).collect();
+    let dnorm = norm(&df);
+    let lo_f = 1.0 - 4.0 * f64::EPSILON;
+    let hi_f = 1.0 + 4.0 * f64::EPSILON;
+    // (row, lower bound, upper bound) of t for the rows that may stop the move
+    let mut cands: Vec<(usize, f64, f64)> = Vec::new();
+    let mut upper = f64::INFINITY;
+    for i in 0..rows.len() {
+        if skip.contains(&i) {
+            continue;
+        }
+        let (rd, erd) = rows.dot_f64(i, &df);
+        // representation error of d (|d.lo| ≤ ε|d.hi|) is inside the margin of gamma
+        if rd < -erd {
+            continue; // moving away from the row
+        }
+        let (ax, es) = rows.dot_f64(i, &xf);
+        let s = rows.b[i] - ax;
+        let es = es + rows.gamma * rows.b[i].abs();
+        if rd > erd && s - es > 0.0 {
+            let lo = (s - es) / (rd + erd) * lo_f;
+            let hi = (s + es) / (rd - erd) * hi_f;
+            if lo <= upper {
+                upper = upper.min(hi);
+                cands.push((i, lo, hi));
+            }
+        } else {
+            // sign of aᵢ·d or of the slack undecided in f64: always looked at exactly
+            cands.push((i, f64::NEG_INFINITY, f64::INFINITY));
+        }
+    }
+    let mut best: Option<(Dd, usize)> = None;
+    for &(i, lo, _) in &cands {
+        if lo > upper {
+            continue;
+        }
+        let rd = rows.dot(i, d);
+        if !rd.gt(PARALLEL_DD * rows.norm[i] * dnorm) {
+            continue; // parallel to the line or moving away
+        }
+        let s = rows.slack(i, x0);
+        let t = if s.lt(0.0) { Dd::ZERO } else { s.div(rd) };
+        if best.is_none_or(|(bt, _)| t.cmp(bt).is_lt()) {
+            best = Some((t, i));
+        }
+    }
+    best.map(|(t, i)| (i, t))
+}
+
+/// `k` independent rows among `idx` (greedy Gram–Schmidt on the unit rows, in order).
+fn independent_subset(rows: &Rows, idx: &[usize], k: usize) -> Vec<usize> {
+    let mut basis: Vec<Vec<f64>> = Vec::new();
+    let mut out = Vec::new();
+    for &i in idx {
+        let mut r: Vec<f64> = rows.row(i).iter().map(|x| x / rows.norm[i]).collect();
+        orthogonalise(&mut r, &basis);
+        let nr = norm(&r);
+        if nr > 1e-9 {
+            r.iter_mut().for_each(|x| *x /= nr);
+            basis.push(r);
+            out.push(i);
+            if out.len() == k {
+                break;
+            }
+        }
+    }
+    out
+}
+
+fn norm(x: &[f64]) -> f64 {
+    x.iter().map(|v| v * v).sum::<f64>().sqrt()
+}
+
+/// Found vertices, ordered by their projection on a generic direction: a lookup within the
+/// merge tolerance is a range query.
+struct VertexIndex {
+    u: Vec<f64>,
+    radius: f64,
+    map: BTreeMap<i64, Vec<usize>>,
+}
+
+impl VertexIndex {
+    fn new(q: usize, scale: f64) -> Self {
+        let u: Vec<f64> = (0..q)
+            .map(|j| (((j + 1) as f64) * std::f64::consts::SQRT_2).fract() + 0.5)
+            .collect();
+        let radius = PIVOT_MERGE_TOL * scale;
+        Self {
+            u,
+            radius,
+            map: BTreeMap::new(),
+        }
+    }
+    fn key(x: f64) -> i64 {
+        // the IEEE order as an integer order
+        let b = x.to_bits() as i64;
+        if b < 0 {
+            b ^ i64::MAX
+        } else {
+            b
+        }
+    }
+    fn proj(&self, y: &[Dd]) -> f64 {
+        self.u.iter().zip(y).map(|(a, b)| a * b.hi).sum()
+    }
+    fn insert(&mut self, y: &[Dd], id: usize) {
+        self.map
+            .entry(Self::key(self.proj(y)))
+            .or_default()
+            .push(id);
+    }
+    fn find(&self, y: &[Dd], verts: &[Vec<Dd>]) -> Option<usize> {
+        let p = self.proj(y);
+        // the f64 projection is rounded: widen the window by its rounding
+        let mag: f64 = self.u.iter().zip(y).map(|(a, b)| (a * b.hi).abs()).sum();
+        let r = self.radius * self.u.iter().sum::<f64>() + 8.0 * f64::EPSILON * mag;
+        let range = Self::key(p - r)..=Self::key(p + r);
+        self.map
+            .range(range)
+            .flat_map(|(_, ids)| ids)
+            .copied()
+            .find(|&id| {
+                verts[id].iter().zip(y).all(|(a, b)| {
+                    let diff = *a - *b;
+                    diff.hi.abs() <= self.radius
+                })
+            })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn basic_solutions_are_double_double_accurate() {
+        let a: Vec<f64> = (0..16)
+            .map(|k| (k as f64 * 1.37).sin() * 3.0 + if k % 5 == 0 { 4.0 } else { 0.0 })
+            .collect();
+        let b: Vec<f64> = (0..4).map(|k| (k as f64 * 0.7).cos()).collect();
+        let rows = Rows::new(a, b, 4, 1.0);
+        let x = rows.basic_solution(&[0, 1, 2, 3]).unwrap();
+        for i in 0..4 {
+            let s = rows.slack(i, &x);
+            assert!(s.hi.abs() < 1e-30, "slack {i}: {s:?}");
+        }
+    }
+}
