@@ -189,3 +189,164 @@ fn mrpi_command_writes_polytope_and_zonotope() {
     assert!(!dir.join("y.json").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The box |w| ≤ (0.1, 0.1, 0.05, 0.01) given as a zonotope, as its 16 vertices and as its 8
+/// rows: all three take the zonotope path and give the same set (to the recognition
+/// tolerance), and a cross-polytope W, which no zonotope is, is refused by the explicit method
+/// at once and answered by the implicit one.
+#[test]
+fn mrpi_of_a_box_w_in_three_forms_agrees() {
+    let dir = tempdir("mrpi_forms");
+    let a = "[[0.62, 0.31, -0.05, 0.1], [0.2, -0.35, 0.12, 0.04], [-0.08, 0.15, 0.48, 0.2], [0.1, 0.02, -0.1, 0.3]]";
+    std::fs::write(dir.join("A.json"), a).unwrap();
+    let r = [0.1, 0.1, 0.05, 0.01];
+    let hdr = r#""format": "tubesynth-polytope", "version": 1, "dim": 4"#;
+    let gens: Vec<String> = (0..4)
+        .map(|i| {
+            format!(
+                "{:?}",
+                (0..4)
+                    .map(|j| if i == j { r[i] } else { 0.0 })
+                    .collect::<Vec<_>>()
+            )
+        })
+        .collect();
+    std::fs::write(
+        dir.join("Wz.json"),
+        format!(
+            r#"{{{hdr}, "z": {{"center": [0, 0, 0, 0], "generators": [{}]}}}}"#,
+            gens.join(",")
+        ),
+    )
+    .unwrap();
+    let mut verts = Vec::new();
+    for k in 0..16 {
+        let v: Vec<f64> = (0..4)
+            .map(|i| if k >> i & 1 == 1 { r[i] } else { -r[i] })
+            .collect();
+        verts.push(format!("{v:?}"));
+    }
+    std::fs::write(
+        dir.join("Wv.json"),
+        format!(r#"{{{hdr}, "v": [{}]}}"#, verts.join(",")),
+    )
+    .unwrap();
+    let (mut rows, mut b) = (Vec::new(), Vec::new());
+    for (i, ri) in r.iter().enumerate() {
+        for s in [1.0, -1.0] {
+            let row: Vec<f64> = (0..4).map(|j| if i == j { s } else { 0.0 }).collect();
+            rows.push(format!("{row:?}"));
+            b.push(*ri);
+        }
+    }
+    std::fs::write(
+        dir.join("Wh.json"),
+        format!(
+            r#"{{{hdr}, "h": {{"a": [{}], "b": {b:?}}}}}"#,
+            rows.join(",")
+        ),
+    )
+    .unwrap();
+    let mut sets = Vec::new();
+    for form in ["Wz", "Wv", "Wh"] {
+        let out = dir.join(format!("{form}_out.json"));
+        let (ok, stdout, stderr) = tubesynth(&[
+            "mrpi",
+            "--a",
+            dir.join("A.json").to_str().unwrap(),
+            "--w",
+            dir.join(format!("{form}.json")).to_str().unwrap(),
+            "--eps",
+            "1e-3",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(ok, "{form}: {stderr}");
+        if form != "Wz" {
+            assert!(stdout.contains("W is a zonotope"), "{form}: {stdout}");
+        }
+        let f: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        let g = matrix(&f["z"]["generators"]);
+        sets.push(Zonotope::new(DVector::zeros(4), g).unwrap());
+    }
+    for k in 0..40 {
+        let d = DVector::from_fn(4, |i, _| ((k * 7 + i * 3) as f64 * 0.61).sin());
+        let h0 = sets[0].support(&d).unwrap().0;
+        for z in &sets[1..] {
+            let h = z.support(&d).unwrap().0;
+            assert!((h - h0).abs() <= 1e-8 * h0.abs().max(1.0), "{h} vs {h0}");
+            assert!(
+                h >= h0 * (1.0 - 1e-15),
+                "the recognised W must contain the given one"
+            );
+        }
+    }
+    // a cross-polytope is no zonotope: refused at once by --method explicit, answered by auto
+    let cross: Vec<String> = (0..8)
+        .map(|k| {
+            let v: Vec<f64> = (0..4)
+                .map(|i| {
+                    if i == k / 2 {
+                        if k % 2 == 0 {
+                            r[i]
+                        } else {
+                            -r[i]
+                        }
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            format!("{v:?}")
+        })
+        .collect();
+    std::fs::write(
+        dir.join("Wc.json"),
+        format!(r#"{{{hdr}, "v": [{}]}}"#, cross.join(",")),
+    )
+    .unwrap();
+    let args = |method: &'static str| {
+        vec![
+            "mrpi".to_string(),
+            "--a".into(),
+            dir.join("A.json").to_str().unwrap().into(),
+            "--w".into(),
+            dir.join("Wc.json").to_str().unwrap().into(),
+            "--method".into(),
+            method.into(),
+            "-o".into(),
+            dir.join(format!("Wc_{method}.json"))
+                .to_str()
+                .unwrap()
+                .into(),
+        ]
+    };
+    let explicit = args("explicit");
+    let (ok, _, stderr) = tubesynth(&explicit.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    assert!(!ok && stderr.contains("above the limit"), "{stderr}");
+    assert!(!dir.join("Wc_explicit.json").exists());
+    let auto = args("auto");
+    let (ok, stdout, stderr) = tubesynth(&auto.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    assert!(ok, "{stderr}");
+    assert!(stdout.contains("template hull"), "{stdout}");
+}
+
+fn tempdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("tubesynth_{name}_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn tubesynth(args: &[&str]) -> (bool, String, String) {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_tubesynth"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        o.status.success(),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}

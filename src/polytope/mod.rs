@@ -51,6 +51,7 @@ pub mod venum;
 pub mod volume;
 pub mod zonotope;
 pub mod zonotope_convert;
+pub mod zonotope_detect;
 pub mod zonotope_reduce;
 
 pub use chebyshev::ChebyshevBall;
@@ -60,4 +61,5 @@ pub use polytope::Polytope;
 pub use reach::{reach, reach_with_input, reach_zonotope, reach_zonotope_with_input};
 pub use zonotope::Zonotope;
 pub use zonotope_convert::ZonotopeLimits;
+pub use zonotope_detect::DETECT_TOL;
 pub use zonotope_reduce::Reduced;

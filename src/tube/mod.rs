@@ -13,6 +13,7 @@ mod certified;
 mod error;
 mod margin;
 mod mrpi;
+mod mrpi_implicit;
 mod rakovic;
 mod series;
 mod small_gain;
@@ -29,7 +30,10 @@ pub use certified::{
 };
 pub use error::TubeError;
 pub use margin::{disturbance_margin, MARGIN_REL_TOL};
-pub use mrpi::{mrpi, mrpi_polytope, Mrpi, MrpiOutcome, MrpiPolytopeOutcome, MrpiSettings};
+pub use mrpi::{
+    mrpi, mrpi_polytope, sum_vertex_bound, Mrpi, MrpiOutcome, MrpiPolytopeOutcome, MrpiSettings,
+};
+pub use mrpi_implicit::{mrpi_implicit, template_directions, ImplicitMrpi};
 pub use rakovic::{
     close, containment_factor, facets_of, Closing, ClosingLimits, ClosingOutcome, ALPHA_MARGIN,
 };

@@ -168,6 +168,19 @@ pub fn mrpi_polytope(
             * (1.0 + super::rakovic::ALPHA_MARGIN);
         let error_bound = alpha / (1.0 - alpha) * h_fs.max();
         if alpha < 1.0 && error_bound <= settings.epsilon {
+            // refuse at once what cannot fit: the normal fan of a sum of s polytopes with E
+            // edge directions each refines an arrangement of s·E hyperplanes through 0, so
+            // the sum has at most 2 Σ_{j<n} C(sE − 1, j) vertices (Zaslavsky's bound; exact for
+            // generic zonotopes, the usual growth of these sums)
+            let e = crate::polytope::zonotope_detect::edge_directions(w)?;
+            let bound = sum_vertex_bound(n, s * e);
+            if bound > max_vertices as u128 {
+                return Ok(MrpiPolytopeOutcome::Limit(format!(
+                    "F_s (s = {s} terms of a W with {e} edge directions) can have up to {bound} \
+                     vertices, above the limit {max_vertices}; give W as a zonotope (`z`), or use \
+                     --method implicit"
+                )));
+            }
             let mut f = w.clone();
             let mut term = DMatrix::<f64>::identity(n, n);
             for _ in 1..s {
@@ -193,6 +206,21 @@ pub fn mrpi_polytope(
         "term limit {} reached",
         settings.max_terms
     )))
+}
+
+/// 2 Σ_{j<n} C(m − 1, j): the most regions of an arrangement of m hyperplanes through the
+/// origin of Rⁿ, so the most vertices of a Minkowski sum whose summands have m edge directions.
+pub fn sum_vertex_bound(n: usize, m: usize) -> u128 {
+    if m == 0 {
+        return 1;
+    }
+    let mut total: u128 = 0;
+    let mut binom: u128 = 1; // C(m − 1, 0)
+    for j in 0..n.min(m) {
+        total = total.saturating_add(binom);
+        binom = binom.saturating_mul((m - 1 - j) as u128) / (j as u128 + 1);
+    }
+    total.saturating_mul(2)
 }
 
 /// How [`mrpi_polytope`] ended.
