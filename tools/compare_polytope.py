@@ -21,6 +21,14 @@ Peers per operation (median of R runs, time.perf_counter):
   minkowski    Qhull: ConvexHull of all pairwise sums (the sums are part of the timing)
   pontryagin   Qhull: HalfspaceIntersection on b' = b - |A| w (vertices);
                cdd: b' = b - |A| w, then canonicalize (redundancy removal; facets)
+  rounded_*    fixtures of tests/fixtures/rounded/ (9-digit Qhull facets and their
+               17-digit "clean" controls): vertex enumeration (rounded_ve_<fixture>) and
+               the difference by a small box (rounded_pd_<fixture>); Qhull only,
+               HalfspaceIntersection given the Chebyshev centre, computed outside the
+               timing (ours finds its interior point inside the timing). Printed in a
+               table of their own, with Qhull's raw and deduplicated intersection counts
+               and the fixture's exact (cdd rational) vertex count. --only rounded runs
+               only these; --quick takes fewer of them.
 Facet counts of Qhull are of MERGED facets (triangulated coplanar pieces counted once).
 Each peer runs in a child process with a time limit (--peer-timeout); when a run is
 longer than --max-peer-s the remaining repetitions are skipped (the "reps" column
@@ -45,9 +53,13 @@ import time
 import traceback
 import zlib
 
+import glob
+
 import numpy as np
 from scipy.optimize import linprog
-from scipy.spatial import ConvexHull, HalfspaceIntersection
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+from scipy.spatial import ConvexHull, HalfspaceIntersection, cKDTree
 
 try:
     import cdd
@@ -56,6 +68,12 @@ except ImportError:  # cdd columns become "n/a"
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 DEFAULT_BIN = os.path.join(ROOT, "target", "release", "examples", "polytope_timing")
+ROUNDED_DIR = os.path.join(ROOT, "tests", "fixtures", "rounded")
+# rounded fixtures per dimension: the most vertices (n_vertices) among the 9-digit ones, and
+# clean (17-digit) controls, each with the 9-digit fixture of the same seed; (full, --quick)
+ROUNDED_TOP = (3, 1)
+ROUNDED_CLEAN = (3, 1)
+ROUNDED_DIMS = (3, 4, 5, 6)
 
 
 # ----------------------------------------------------------------------------
@@ -91,6 +109,83 @@ def case_rng(seed, name):
     return np.random.default_rng([seed, zlib.crc32(name.encode())])
 
 
+def chebyshev(a, b):
+    """Chebyshev centre and radius of {x : a x <= b} (one LP)."""
+    m, n = a.shape
+    nrm = np.linalg.norm(a, axis=1)
+    c = np.zeros(n + 1)
+    c[-1] = -1.0
+    r = linprog(c, A_ub=np.hstack([a, nrm[:, None]]), b_ub=b, bounds=[(None, None)] * n + [(0, None)], method="highs")
+    if r.status != 0:
+        raise RuntimeError(f"Chebyshev LP failed: {r.message}")
+    return r.x[:n], float(r.x[n])
+
+
+def cluster_count(x, tol):
+    """Number of classes of the points x under 'max-norm distance <= tol' (transitively)."""
+    x = np.asarray(x, dtype=float)
+    if len(x) == 0:
+        return 0
+    pairs = cKDTree(x).query_pairs(tol, p=np.inf, output_type="ndarray")
+    g = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(x), len(x)))
+    return int(connected_components(g, directed=False)[0])
+
+
+def select_rounded(quick):
+    """Fixture names: per dimension the ROUNDED_TOP 9-digit fixtures with the most vertices,
+    then ROUNDED_CLEAN clean controls (most vertices first), each after the 9-digit fixture of
+    its seed."""
+    fx = {}
+    for f in sorted(glob.glob(os.path.join(ROUNDED_DIR, "*.json"))):
+        with open(f) as fh:
+            d = json.load(fh)
+        fx[d["name"]] = d
+    k = 1 if quick else 0
+    out = []
+    for n in ROUNDED_DIMS:
+        key = lambda d: (-d["n_vertices"], d["name"])
+        rnd = sorted((d for d in fx.values() if d["dim"] == n and d["digits"] == 9), key=key)
+        cln = sorted((d for d in fx.values() if d["dim"] == n and d["digits"] == 17), key=key)
+        names = [d["name"] for d in rnd[: ROUNDED_TOP[k]]]
+        for d in cln[: ROUNDED_CLEAN[k]]:
+            names += ["rounded_" + d["name"][len("clean_") :], d["name"]]
+        for name in names:
+            if name in fx and name not in out:
+                out.append(name)
+    return [fx[name] for name in out]
+
+
+def make_rounded_cases(quick):
+    """rounded_ve_<fixture> (vertex enumeration) and rounded_pd_<fixture> (minus the box
+    |x_j| <= w, w = min(0.01 extent, 0.25 r / sqrt(n)), r the Chebyshev radius: the centre
+    stays at least 0.75 r inside). Keys starting with '_' are for the peer and the table only
+    (not written to the binary's input)."""
+    cases = []
+    for d in select_rounded(quick):
+        n = d["dim"]
+        a = np.asarray(d["h"]["a"], dtype=float)
+        b = np.asarray(d["h"]["b"], dtype=float)
+        xc, r = chebyshev(a, b)
+        verts = np.asarray(d["vertices"], dtype=float)
+        info = {
+            "fixture": d["name"],
+            "digits": d["digits"],
+            "n_rows": len(b),
+            "cheb_r": r,
+            "ref_vertices": d["n_vertices"],
+            "ref_vertices_1e9": cluster_count(verts, 1e-9 * d["scale"]),
+        }
+        cases.append({"case": "rounded_ve_" + d["name"], "op": "vertex_enum", "dim": n, "h": d["h"], "_interior": xc.tolist(), "_info": info})
+        w = min(0.01 * d["extent"], 0.25 * r / np.sqrt(n))
+        bb = b - np.abs(a) @ np.full(n, w)
+        xw, rw = chebyshev(a, bb)
+        if rw <= 0:
+            raise RuntimeError(f"{d['name']}: the difference by the box {w:.3g} is empty")
+        info = dict(info, ref_vertices=None, ref_vertices_1e9=None, box=w, box_rel=w / d["extent"], cheb_r=rw)
+        cases.append({"case": "rounded_pd_" + d["name"], "op": "pontryagin", "dim": n, "h": d["h"], "box": [w] * n, "_interior": xw.tolist(), "_info": info})
+    return cases
+
+
 def make_cases(seed, quick):
     cases = []
     for n in (2, 3, 4, 6):
@@ -115,7 +210,7 @@ def make_cases(seed, quick):
     cases.append(
         {"case": name, "op": "pontryagin", "dim": 4, "h": {"a": a.tolist(), "b": b.tolist()}, "box": [0.05] * 4}
     )
-    return cases
+    return cases + make_rounded_cases(quick)
 
 
 # ----------------------------------------------------------------------------
@@ -134,6 +229,12 @@ def hs_vertex_count(hs):
     x = hs.intersections
     scale = max(1.0, float(np.max(np.abs(x))))
     return int(len(np.unique(np.round(x / scale * 1e9), axis=0)))
+
+
+def hs_facet_count(hs):
+    """Halfspaces that are vertices of the dual hull. Not hs.dual_vertices: in SciPy 1.17 that
+    is np.unique(dual_facets) and raises ValueError when Qhull merged dual facets (ragged lists)."""
+    return len({i for f in hs.dual_facets for i in f})
 
 
 def cdd_matrix(rows, rep):
@@ -171,21 +272,27 @@ def peer_qhull(case):
         b = np.asarray(case["h"]["b"], dtype=float)
         if op == "pontryagin":
             w = np.asarray(case["box"], dtype=float)
-        interior = np.zeros(a.shape[1])
+        # rounded cases: the Chebyshev centre, computed when the case was made (not timed)
+        interior = np.asarray(case.get("_interior", np.zeros(a.shape[1])), dtype=float)
 
         def work():
             bb = b - np.abs(a) @ w if op == "pontryagin" else b
             return HalfspaceIntersection(np.hstack([a, -bb[:, None]]), interior)
 
         def counts(hs):
-            return hs_vertex_count(hs), len(hs.dual_vertices)
+            if "_info" not in case:
+                return hs_vertex_count(hs), hs_facet_count(hs)
+            # rounded: classes at max-norm distance 1e-9 * max|x| (and the raw count)
+            x = hs.intersections
+            nv = cluster_count(x, 1e-9 * float(np.max(np.abs(x))))
+            return nv, hs_facet_count(hs), {"n_intersections": int(len(x))}
 
         return work, counts
     return None
 
 
 def peer_cdd(case):
-    if cdd is None:
+    if cdd is None or "_info" in case:  # not on the rounded fixtures (Qhull only)
         return None
     op = case["op"]
     if op == "hull":
@@ -254,8 +361,11 @@ def _child(conn, which, case, reps, max_s):
             times.append(time.perf_counter() - t0)
             if times[-1] > max_s:
                 break
-        nv, nf = counts(res)
-        conn.send({"ok": True, "times": times, "n_vertices": int(nv), "n_facets": int(nf)})
+        c = counts(res)
+        msg = {"ok": True, "times": times, "n_vertices": int(c[0]), "n_facets": int(c[1])}
+        if len(c) > 2:
+            msg.update(c[2])
+        conn.send(msg)
     except Exception as e:
         conn.send({"ok": False, "error": f"{type(e).__name__}: {e}", "tb": traceback.format_exc()})
     conn.close()
@@ -401,11 +511,65 @@ def print_table(rows):
     print_aligned(table)
 
 
+def print_rounded_table(rows):
+    """The rounded_* cases: Qhull's raw and deduplicated intersections, the fixture's exact count."""
+
+    def get(r, k):
+        return "-" if r is None or not r.get("ok") or r.get(k) is None else str(r[k])
+
+    hdr = ["case", "dig", "rows", "box/ext", "ours ms", "Qhull ms", "ours/Qhull", "V ours", "V Qh raw", "V Qh 1e-9", "V exact", "V ex 1e-9", "F ours", "F Qhull", "reps"]
+    table = [hdr]
+    for r in rows:
+        o, q, i = r["ours"], r["qhull"], r["info"]
+        table.append(
+            [
+                r["case"],
+                str(i["digits"]),
+                str(i["n_rows"]),
+                "-" if i.get("box") is None else f"{i['box_rel']:.2g}",
+                fmt_ms(o, ".3f"),
+                fmt_ms(q, ".3f"),
+                fmt_ratio(o, q),
+                get(o, "n_vertices"),
+                get(q, "n_intersections"),
+                get(q, "n_vertices"),
+                "-" if i["ref_vertices"] is None else str(i["ref_vertices"]),
+                "-" if i["ref_vertices_1e9"] is None else str(i["ref_vertices_1e9"]),
+                get(o, "n_facets"),
+                get(q, "n_facets"),
+                str(q.get("reps", "-")) if q else "-",
+            ]
+        )
+    print_aligned(table)
+
+
+def group_name(r):
+    if "info" in r:
+        op = "vertex_enum" if r["op"] == "vertex_enum" else "pontryagin"
+        return f"rounded {op}, {'9-digit' if r['info']['digits'] == 9 else 'clean (17-digit)'}"
+    return r["op"]
+
+
+def print_ratio_summary(rows):
+    """ours/Qhull per group of cases: min, median, max."""
+    groups = {}
+    for r in rows:
+        o, q = r["ours"], r["qhull"]
+        if o and q and o.get("ok") and q.get("ok") and q["median_s"] > 0:
+            groups.setdefault(group_name(r), []).append(o["median_s"] / q["median_s"])
+    if not groups:
+        return
+    print("ours/Qhull by group: min .. max (median, cases)")
+    w = max(len(g) for g in groups)
+    for g, v in groups.items():
+        print(f"  {g.ljust(w)}  {min(v):.3g} .. {max(v):.3g} (median {statistics.median(v):.3g}, {len(v)})")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--reps", type=int, default=5, help="repetitions per measurement (median is reported)")
     ap.add_argument("--no-build", action="store_true", help="do not run cargo build first")
-    ap.add_argument("--quick", action="store_true", help="skip the 6-D 10000-point sphere hull")
+    ap.add_argument("--quick", action="store_true", help="skip the 6-D 10000-point sphere hull; fewer rounded fixtures")
     ap.add_argument("--json", metavar="OUT", help="write all results to this JSON file")
     ap.add_argument("--only", metavar="SUBSTR", help="only cases whose name contains SUBSTR")
     ap.add_argument("--bin", default=DEFAULT_BIN, help="our timing binary")
@@ -446,7 +610,7 @@ def main():
         for case in cases:
             path = os.path.join(indir, case["case"] + ".json")
             with open(path, "w") as f:
-                json.dump(case, f)
+                json.dump({k: v for k, v in case.items() if not k.startswith("_")}, f)
             print(f"[{case['case']}] ours ...", end="", flush=True)
             ours = None if args.no_ours else run_ours(args.bin, path, args.reps, args.ours_timeout)
             print(" Qhull ...", end="", flush=True)
@@ -457,14 +621,33 @@ def main():
             for who, r in (("ours", ours), ("Qhull", q), ("cdd", c)):
                 if r is not None and not r.get("ok"):
                     print(f"    {who} failed: {r.get('error')}", flush=True)
-            rows.append({"case": case["case"], "op": case["op"], "dim": case["dim"], "ours": ours, "qhull": q, "cdd": c})
+            row = {"case": case["case"], "op": case["op"], "dim": case["dim"], "ours": ours, "qhull": q, "cdd": c}
+            if "_info" in case:
+                row["info"] = case["_info"]
+            rows.append(row)
     finally:
         if tmp is not None:
             tmp.cleanup()
 
+    plain = [r for r in rows if "info" not in r]
+    rounded = [r for r in rows if "info" in r]
+    if plain:
+        print()
+        print(f"times: median of {args.reps} runs in ms; V/F = vertices/facets (Qhull facets merged); ratio < 1 means ours is faster")
+        print_table(plain)
+    if rounded:
+        print()
+        print(
+            f"rounded fixtures (tests/fixtures/rounded/): median of {args.reps} runs in ms, ratio < 1 means ours is faster;\n"
+            "rounded_ve = vertex enumeration, rounded_pd = minus the box |x_j| <= w (box/ext = w / extent);\n"
+            "Qhull (HalfspaceIntersection) is GIVEN the Chebyshev centre (computed outside the timing), ours finds\n"
+            "its interior point inside the timing; V Qh raw = Qhull's intersections, V Qh 1e-9 = those merged at\n"
+            "max-norm distance 1e-9 * max|x|; V exact = the fixture's exact (cdd rational) vertices, V ex 1e-9 merged\n"
+            "the same way; F Qhull = halfspaces that are dual vertices; cdd not run on these"
+        )
+        print_rounded_table(rounded)
     print()
-    print(f"times: median of {args.reps} runs in ms; V/F = vertices/facets (Qhull facets merged); ratio < 1 means ours is faster")
-    print_table(rows)
+    print_ratio_summary(rows)
     if not args.no_ours and stamp0 != bin_stamp():
         print(f"WARNING: {args.bin} changed during the run (rebuilt?): 'ours' times may mix two builds")
     if args.json:
