@@ -11,10 +11,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "loaded: Ts = {} s, v̄ = {:.2} m/s, s_Z = {:.3} m, y_Z = {:.3} m, Ū(β_yf) = [{:.3}, {:.3}]",
         set.ts(),
         set.v_nominal(),
-        set.s_z,
-        set.y_z,
-        set.input_lo[1],
-        set.input_hi[1]
+        set.s_z(),
+        set.y_z(),
+        set.input_lo()[1],
+        set.input_hi()[1]
     );
     let mut mpc = Mpc::new(set.clone(), MpcSettings::default())?;
     // on the centre line at v̄, an obstacle 12 m ahead slightly left of the centre

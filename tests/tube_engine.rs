@@ -344,7 +344,7 @@ fn verify_rejects_tampered_files() {
     });
     assert!(e.contains("stored Z"), "{e}");
     let e = tampered(|t| t.tube.h.b.iter_mut().for_each(|x| *x *= 0.95));
-    assert!(e.contains("tube.h row"), "{e}");
+    assert!(e.contains("tube.h.b["), "{e}");
     let e = tampered(|t| t.gain.k[1][3] *= 1.01);
     assert!(e.contains("gain.k"), "{e}");
     let e = tampered(|t| t.tube.r_bar[0] *= 0.9);
@@ -356,9 +356,12 @@ fn verify_rejects_tampered_files() {
     let e = tampered(|t| t.vehicle.vehicle.mu = 0.6);
     assert!(e.contains("differs from the value recomputed"), "{e}");
     let e = tampered(|t| t.tightened.input.b[2] += 0.01);
-    assert!(e.contains("beta_yf") && e.contains("looser"), "{e}");
+    assert!(
+        e.contains("beta_yf") && e.contains("Ū exceeds U ⊖ KZ"),
+        "{e}"
+    );
     let e = tampered(|t| t.tightened.state.b[0] += 0.01);
-    assert!(e.contains("looser"), "{e}");
+    assert!(e.contains("Ξ̄ exceeds Ξ ⊖ Z"), "{e}");
     let e = tampered(|t| t.tube.blocks[0].w_tilde[0][0] *= 0.5);
     assert!(e.contains("W̃"), "{e}");
     let e = tampered(|t| t.tube.y_z *= 0.9);

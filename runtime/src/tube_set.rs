@@ -1,52 +1,51 @@
-//! A loaded tube set file, with its data as nalgebra matrices for a controller.
+//! A checked tube set, with its data as nalgebra matrices for a controller.
+//!
+//! The only way to a [`TubeSet`] is through the full check of [`crate::certificate`]: the
+//! schema, every record against the file's vehicle record, the Raković certificate, and
+//! Ξ̄ ⊆ Ξ ⊖ Z, Ū ⊆ U ⊖ KZ, s_Z, y_Z and the outer bound. A file that fails is refused with one
+//! line naming the field and the inequality. The fields are private, so a checked set cannot
+//! be edited into an unchecked one; [`crate::Mpc::new`] takes a `TubeSet`.
 
+use crate::certificate::{check_file, FileCertificate};
 use crate::model::{discretise, BicycleModel, Discrete, VehicleParams};
-use crate::schema::{SchemaError, SchemaFile, TubeFile};
+use crate::schema::{FileFormat, SchemaError, SchemaFile, TubeFile};
 use nalgebra::{DMatrix, DVector, SMatrix};
 use std::path::Path;
 
-/// Relative agreement required between the stored Ad, Bd, Γ and the ones recomputed from the
-/// model record (a file whose matrices do not belong to its model is refused).
-pub const MODEL_AGREEMENT: f64 = 1e-9;
-
-/// A tube set ready for control: Ξ̄, Ū, ΔU, K, s_Z, y_Z and the prediction model f_d.
+/// A tube set ready for control: Ξ̄, Ū, ΔU, K, s_Z, y_Z and the prediction model f_d, from a
+/// file that has passed the certificate check.
+///
+/// ```
+/// use tubesynth_runtime::TubeSet;
+/// let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../sets/gao2014.tube.json");
+/// let set = TubeSet::load(&path).unwrap();
+/// assert!(set.input_hi()[1] < set.actuator_hi()[1]); // Ū is strictly inside U
+/// ```
 #[derive(Debug, Clone)]
 pub struct TubeSet {
-    /// The file as read.
-    pub file: TubeFile,
-    /// The discrete model f_d (recomputed from `model`, checked against the stored matrices).
-    pub model: Discrete,
-    /// K (3 × 6): u = ū + K (ξ − ξ̄).
-    pub k: SMatrix<f64, 3, 6>,
-    /// Rows of Ξ̄: `state_a` ξ ≤ `state_b`.
-    pub state_a: DMatrix<f64>,
-    /// Offsets of Ξ̄.
-    pub state_b: DVector<f64>,
-    /// Names of Ξ̄'s rows.
-    pub state_names: Vec<String>,
-    /// Ū lower bounds.
-    pub input_lo: [f64; 3],
-    /// Ū upper bounds.
-    pub input_hi: [f64; 3],
-    /// U lower bounds (what the actuators accept; the ancillary law clips to these).
-    pub actuator_lo: [f64; 3],
-    /// U upper bounds.
-    pub actuator_hi: [f64; 3],
-    /// ΔU per step: |u_k − u_{k−1}| ≤ rate.
-    pub rate: [f64; 3],
-    /// Half-width of Z on s.
-    pub s_z: f64,
-    /// Half-width of Z on e_y.
-    pub y_z: f64,
+    pub(crate) file: TubeFile,
+    pub(crate) certificate: FileCertificate,
+    pub(crate) model: Discrete,
+    pub(crate) k: SMatrix<f64, 3, 6>,
+    pub(crate) state_a: DMatrix<f64>,
+    pub(crate) state_b: DVector<f64>,
+    pub(crate) state_names: Vec<String>,
+    pub(crate) input_lo: [f64; 3],
+    pub(crate) input_hi: [f64; 3],
+    pub(crate) actuator_lo: [f64; 3],
+    pub(crate) actuator_hi: [f64; 3],
+    pub(crate) rate: [f64; 3],
+    pub(crate) s_z: f64,
+    pub(crate) y_z: f64,
 }
 
-fn box_of(a: &[Vec<f64>], b: &[f64]) -> Result<([f64; 3], [f64; 3]), SchemaError> {
+fn box_of(field: &str, a: &[Vec<f64>], b: &[f64]) -> Result<([f64; 3], [f64; 3]), SchemaError> {
     let (mut lo, mut hi) = ([f64::NEG_INFINITY; 3], [f64::INFINITY; 3]);
     for (row, &bi) in a.iter().zip(b) {
         let nz: Vec<usize> = (0..row.len()).filter(|&j| row[j] != 0.0).collect();
         if nz.len() != 1 || row[nz[0]].abs() != 1.0 {
             return Err(SchemaError::invalid(
-                "tightened.input.a",
+                format!("{field}.a"),
                 "input rows must be ±unit rows (a box)",
             ));
         }
@@ -58,23 +57,27 @@ fn box_of(a: &[Vec<f64>], b: &[f64]) -> Result<([f64; 3], [f64; 3]), SchemaError
         }
     }
     if lo.iter().chain(&hi).any(|x| !x.is_finite()) {
-        return Err(SchemaError::invalid(
-            "tightened.input",
-            "every input needs two bounds",
-        ));
+        return Err(SchemaError::invalid(field, "every input needs two bounds"));
     }
     Ok((lo, hi))
 }
 
 impl TubeSet {
-    /// Load and validate `.tube.ron` or `.tube.json`.
+    /// Load `.tube.ron` or `.tube.json`, validate it and run the whole certificate check;
+    /// a file that fails is refused.
     pub fn load(path: &Path) -> Result<Self, SchemaError> {
         Self::from_file(TubeFile::load(path)?)
     }
 
-    /// From a validated file.
+    /// Parse text in a format and run the whole check, as [`TubeSet::load`].
+    pub fn parse(text: &str, fmt: FileFormat) -> Result<Self, SchemaError> {
+        Self::from_file(TubeFile::parse(text, fmt)?)
+    }
+
+    /// From a parsed file: validate it and run the whole check, as [`TubeSet::load`].
     pub fn from_file(file: TubeFile) -> Result<Self, SchemaError> {
         file.validate()?;
+        let certificate = check_file(&file)?;
         let m = &file.model;
         let params = VehicleParams {
             mass: m.mass,
@@ -87,40 +90,23 @@ impl TubeSet {
         let bad = |e: crate::model::VehicleError| SchemaError::invalid("model", e.to_string());
         let model = BicycleModel::new(params, m.v_nominal).map_err(bad)?;
         let model = discretise(&model, m.ts).map_err(bad)?;
-        let agree = |name: &str, stored: &[Vec<f64>], get: &dyn Fn(usize, usize) -> f64| {
-            let scale = stored
-                .iter()
-                .flatten()
-                .fold(0.0f64, |s, x| s.max(x.abs()))
-                .max(1e-300);
-            for (i, row) in stored.iter().enumerate() {
-                for (j, &x) in row.iter().enumerate() {
-                    if (x - get(i, j)).abs() > MODEL_AGREEMENT * scale {
-                        return Err(SchemaError::invalid(
-                            format!("model.{name}[{i}][{j}]"),
-                            "does not match the matrix recomputed from the model record",
-                        ));
-                    }
-                }
-            }
-            Ok(())
-        };
-        agree("ad", &m.ad, &|i, j| model.ad[(i, j)])?;
-        agree("bd", &m.bd, &|i, j| model.bd[(i, j)])?;
-        agree("gamma", &m.gamma, &|i, j| model.gamma[(i, j)])?;
         let k = SMatrix::<f64, 3, 6>::from_fn(|i, j| file.gain.k[i][j]);
         let t = &file.tightened;
         let state_a = DMatrix::from_fn(t.state.a.len(), 6, |i, j| t.state.a[i][j]);
         let state_b = DVector::from_column_slice(&t.state.b);
-        let (input_lo, input_hi) = box_of(&t.input.a, &t.input.b)?;
-        let (actuator_lo, actuator_hi) =
-            box_of(&file.constraints.input.a, &file.constraints.input.b)?;
+        let (input_lo, input_hi) = box_of("tightened.input", &t.input.a, &t.input.b)?;
+        let (actuator_lo, actuator_hi) = box_of(
+            "constraints.input",
+            &file.constraints.input.a,
+            &file.constraints.input.b,
+        )?;
         let rate = std::array::from_fn(|j| t.input_rate_hi[j].min(-t.input_rate_lo[j]));
         Ok(Self {
             state_names: t.state.names.clone(),
             s_z: file.tube.s_z,
             y_z: file.tube.y_z,
             file,
+            certificate,
             model,
             k,
             state_a,
@@ -131,6 +117,94 @@ impl TubeSet {
             actuator_hi,
             rate,
         })
+    }
+
+    /// The same set with the *untightened* constraints Ξ and U in place of Ξ̄ and Ū and
+    /// s_Z = y_Z = 0: the constraints of a nominal MPC that ignores the tube, for comparison runs
+    /// (the paper's nominal controller, u = ū). It carries no robustness guarantee: a
+    /// controller on it may leave Ξ and U under any disturbance. Never use it as a robust
+    /// controller's set.
+    pub fn nominal_untightened(&self) -> Self {
+        let mut n = self.clone();
+        let c = &self.file.constraints;
+        n.state_a = DMatrix::from_fn(c.state.a.len(), 6, |i, j| c.state.a[i][j]);
+        n.state_b = DVector::from_column_slice(&c.state.b);
+        n.input_lo = self.actuator_lo;
+        n.input_hi = self.actuator_hi;
+        n.s_z = 0.0;
+        n.y_z = 0.0;
+        n
+    }
+
+    /// The whole checked file: Z's zonotopes, the certificate data, the synthesis record.
+    pub fn file(&self) -> &TubeFile {
+        &self.file
+    }
+
+    /// What the check found (its slacks).
+    pub fn certificate(&self) -> &FileCertificate {
+        &self.certificate
+    }
+
+    /// The discrete model f_d: `model().step(&ξ, &u, ψ̇_d)`; `model().model` is the continuous
+    /// split.
+    pub fn model(&self) -> &Discrete {
+        &self.model
+    }
+
+    /// K (3 × 6): u = ū + K (ξ − ξ̄).
+    pub fn k(&self) -> &SMatrix<f64, 3, 6> {
+        &self.k
+    }
+
+    /// Rows of Ξ̄: `state_a()` ξ ≤ `state_b()`.
+    pub fn state_a(&self) -> &DMatrix<f64> {
+        &self.state_a
+    }
+
+    /// Offsets of Ξ̄.
+    pub fn state_b(&self) -> &DVector<f64> {
+        &self.state_b
+    }
+
+    /// Names of Ξ̄'s rows.
+    pub fn state_names(&self) -> &[String] {
+        &self.state_names
+    }
+
+    /// Ū lower bounds.
+    pub fn input_lo(&self) -> [f64; 3] {
+        self.input_lo
+    }
+
+    /// Ū upper bounds.
+    pub fn input_hi(&self) -> [f64; 3] {
+        self.input_hi
+    }
+
+    /// U lower bounds (what the actuators accept; the ancillary law clips to these).
+    pub fn actuator_lo(&self) -> [f64; 3] {
+        self.actuator_lo
+    }
+
+    /// U upper bounds.
+    pub fn actuator_hi(&self) -> [f64; 3] {
+        self.actuator_hi
+    }
+
+    /// ΔU per step: |u_k − u_{k−1}| ≤ rate.
+    pub fn rate(&self) -> [f64; 3] {
+        self.rate
+    }
+
+    /// Half-width of Z on s, for the obstacle constraint (33).
+    pub fn s_z(&self) -> f64 {
+        self.s_z
+    }
+
+    /// Half-width of Z on e_y, for the obstacle constraint (33).
+    pub fn y_z(&self) -> f64 {
+        self.y_z
     }
 
     /// Sampling time of the model, s.

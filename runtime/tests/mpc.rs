@@ -20,14 +20,14 @@ fn centre(set: &TubeSet) -> [f64; 6] {
 fn check_constraints(set: &TubeSet, plan: &Plan, u_prev: &[f64; 3]) {
     let tol = 1e-6;
     for (k, x) in plan.states.iter().enumerate().skip(1) {
-        for i in 0..set.state_b.len() {
-            let ax: f64 = (0..6).map(|c| set.state_a[(i, c)] * x[c]).sum();
-            let half = set.state_b[i].abs().max(1.0);
+        for i in 0..set.state_b().len() {
+            let ax: f64 = (0..6).map(|c| set.state_a()[(i, c)] * x[c]).sum();
+            let half = set.state_b()[i].abs().max(1.0);
             assert!(
-                ax <= set.state_b[i] + plan.slack * half + tol,
+                ax <= set.state_b()[i] + plan.slack * half + tol,
                 "k = {k}, row {}: {ax} > {}",
-                set.state_names[i],
-                set.state_b[i]
+                set.state_names()[i],
+                set.state_b()[i]
             );
         }
     }
@@ -35,10 +35,10 @@ fn check_constraints(set: &TubeSet, plan: &Plan, u_prev: &[f64; 3]) {
     for u in &plan.inputs {
         for j in 0..3 {
             assert!(
-                u[j] >= set.input_lo[j] - tol && u[j] <= set.input_hi[j] + tol,
+                u[j] >= set.input_lo()[j] - tol && u[j] <= set.input_hi()[j] + tol,
                 "{u:?}"
             );
-            assert!((u[j] - last[j]).abs() <= set.rate[j] + tol);
+            assert!((u[j] - last[j]).abs() <= set.rate()[j] + tol);
         }
         last = *u;
     }
@@ -102,7 +102,7 @@ fn an_obstacle_ahead_is_passed_with_the_tightened_clearance() {
         check_constraints(&set, &plan, &u_prev);
         // the plan keeps the grown obstacle box outside: φ ≥ 1 − ε on every planned state
         for x in &plan.states[1..] {
-            let (phi, _) = ob.phi(x[5], x[4], set.s_z, set.y_z);
+            let (phi, _) = ob.phi(x[5], x[4], set.s_z(), set.y_z());
             assert!(
                 phi >= 1.0 - plan.slack - 1e-6,
                 "step {step}: φ = {phi} at {x:?}"
@@ -111,7 +111,7 @@ fn an_obstacle_ahead_is_passed_with_the_tightened_clearance() {
         // nominal closed loop: apply ū_0 and move to the predicted state
         u_prev = plan.inputs[0];
         xi = plan.states[1];
-        min_phi = min_phi.min(ob.phi(xi[5], xi[4], set.s_z, set.y_z).0);
+        min_phi = min_phi.min(ob.phi(xi[5], xi[4], set.s_z(), set.y_z()).0);
     }
     assert!(
         xi[5] > ob.s_o + ob.a_o,
@@ -188,7 +188,7 @@ fn ancillary_law_adds_the_feedback_and_reports_clipping() {
     let mut x = x_bar;
     x[4] = 0.1; // 10 cm off the plan to the left
     let a = set.ancillary(&[0.0, 0.1, 0.0], &x, &x_bar);
-    let expected = 0.1 + set.k[(1, 4)] * 0.1;
+    let expected = 0.1 + set.k()[(1, 4)] * 0.1;
     assert!((a.u[1] - expected).abs() < 1e-12 && a.clipped == [false; 3]);
     x[4] = 5.0; // far outside the tube: clipped to U
     let a = set.ancillary(&[0.0, 0.1, 0.0], &x, &x_bar);
@@ -297,9 +297,14 @@ fn the_dual_active_set_solver_finds_the_same_plans_as_clarabel() {
 #[test]
 fn an_infeasible_qp_falls_back_with_a_status_on_either_solver() {
     // u(t−1) outside Ū by more than one step's rate can reach: no u_0 is admissible
-    let mut set = set();
-    set.rate = [0.01; 3];
-    let u_prev = [0.0, set.input_hi[1] + 0.1, 0.0];
+    // a set file whose tightened rates are stricter than ΔU: tighter is allowed, and checked
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../sets/gao2014.tube.ron");
+    let mut f = TubeFile::load(&p).unwrap();
+    f.tightened.input_rate_lo = vec![-0.01; 3];
+    f.tightened.input_rate_hi = vec![0.01; 3];
+    let set = TubeSet::from_file(f).unwrap();
+    assert_eq!(set.rate(), [0.01; 3]);
+    let u_prev = [0.0, set.input_hi()[1] + 0.1, 0.0];
     for solver in [QpSolver::Clarabel, QpSolver::DualActiveSet] {
         let st = MpcSettings {
             qp_solver: solver,
@@ -343,7 +348,7 @@ fn the_two_solvers_agree_on_random_situations() {
             0.0,
         ];
         let u_prev: [f64; 3] =
-            std::array::from_fn(|j| uniform(0.8 * set.input_lo[j], 0.8 * set.input_hi[j]));
+            std::array::from_fn(|j| uniform(0.8 * set.input_lo()[j], 0.8 * set.input_hi()[j]));
         let n_obs = case % 3;
         let obstacles: Vec<Obstacle> = (0..n_obs)
             .map(|_| Obstacle {

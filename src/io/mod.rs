@@ -6,7 +6,9 @@ mod tube_io;
 
 pub use atomic::write_atomic;
 pub use polytope_io::{read_set, set_to_file, write_set, SetFile};
-pub use tube_io::{to_tube_file, verify, Verification, MATRIX_AGREEMENT};
+pub use tube_io::{
+    constraint_rows, gain_weights, input_rows, to_tube_file, verify, Verification, MATRIX_AGREEMENT,
+};
 
 /// Error types of set-file reading and writing.
 pub mod polytope_io_errors {

@@ -150,18 +150,6 @@ pub struct Context {
     guarantee_applies: bool,
 }
 
-fn untightened(set: &TubeSet) -> TubeSet {
-    let mut n = set.clone();
-    let c = &set.file.constraints;
-    n.state_a = DMatrix::from_fn(c.state.a.len(), 6, |i, j| c.state.a[i][j]);
-    n.state_b = nalgebra::DVector::from_column_slice(&c.state.b);
-    n.input_lo = set.actuator_lo;
-    n.input_hi = set.actuator_hi;
-    n.s_z = 0.0;
-    n.y_z = 0.0;
-    n
-}
-
 impl Context {
     /// Prepare a scenario on a set.
     pub fn new(scenario: Scenario, set: TubeSet) -> Result<Self, SimError> {
@@ -173,16 +161,16 @@ impl Context {
             )));
         }
         let containment = Containment::new(&set).map_err(SimError::Set)?;
-        let d = &set.file.disturbance;
+        let d = &set.file().disturbance;
         let m = d.generators.first().map_or(0, |r| r.len());
         let w_generators = DMatrix::from_fn(6, m, |i, j| d.generators[i][j]);
         let steps = (scenario.duration_s / set.ts()).round() as usize;
-        let params = set.model.model.params;
+        let params = set.model().model.params;
         let guarantee_applies =
             scenario.plant == PlantChoice::Model && scenario.disturbance.scale() <= 1.0;
         Ok(Self {
             guarantee_applies,
-            nominal_set: untightened(&set),
+            nominal_set: set.nominal_untightened(),
             plant: PlantParams::sedan(params),
             robust_set: set,
             containment,
@@ -217,7 +205,7 @@ impl Context {
             })
             .collect();
         let ts = self.robust_set.ts();
-        let nominal_mu = self.robust_set.model.model.params.mu;
+        let nominal_mu = self.robust_set.model().model.params.mu;
         let mu = match self.scenario.friction {
             Friction::Nominal => vec![nominal_mu; self.steps],
             Friction::Constant(mu) => vec![mu; self.steps],
@@ -239,13 +227,13 @@ impl Context {
 
     fn in_nominal_sets(&self, xi_bar: &[f64; 6], u_bar: &[f64; 3]) -> bool {
         let s = &self.robust_set;
-        let states_ok = (0..s.state_b.len()).all(|i| {
-            let v: f64 = (0..6).map(|j| s.state_a[(i, j)] * xi_bar[j]).sum();
-            v <= s.state_b[i] + NOMINAL_TOL * (1.0 + s.state_b[i].abs())
+        let states_ok = (0..s.state_b().len()).all(|i| {
+            let v: f64 = (0..6).map(|j| s.state_a()[(i, j)] * xi_bar[j]).sum();
+            v <= s.state_b()[i] + NOMINAL_TOL * (1.0 + s.state_b()[i].abs())
         });
         let inputs_ok = (0..3).all(|j| {
-            let tol = NOMINAL_TOL * (1.0 + s.input_hi[j].abs().max(s.input_lo[j].abs()));
-            u_bar[j] >= s.input_lo[j] - tol && u_bar[j] <= s.input_hi[j] + tol
+            let tol = NOMINAL_TOL * (1.0 + s.input_hi()[j].abs().max(s.input_lo()[j].abs()));
+            u_bar[j] >= s.input_lo()[j] - tol && u_bar[j] <= s.input_hi()[j] + tol
         });
         states_ok && inputs_ok
     }
@@ -274,8 +262,8 @@ impl Context {
             0.0,
         ];
         let mut plant = Plant::new(sc.plant, self.plant, set, &xi0);
-        let road_lo_hi = set.file.vehicle.envelope.e_y;
-        let p_cop = set.model.model.params.p();
+        let road_lo_hi = set.file().vehicle.envelope.e_y;
+        let p_cop = set.model().model.params.p();
         let mut r = RunResult {
             controller,
             trial,
@@ -393,9 +381,9 @@ impl Context {
                     guaranteed &= !clipped;
                     a.u
                 }
-                Controller::Nominal => {
-                    std::array::from_fn(|j| u_bar[j].clamp(set.actuator_lo[j], set.actuator_hi[j]))
-                }
+                Controller::Nominal => std::array::from_fn(|j| {
+                    u_bar[j].clamp(set.actuator_lo()[j], set.actuator_hi()[j])
+                }),
             };
             if let Some(tr) = r.trace.as_mut() {
                 tr.t.push(t);
@@ -436,7 +424,7 @@ impl Plant {
         match choice {
             PlantChoice::Pacejka => Self::Pacejka(PacejkaPlant::new(params, xi0)),
             PlantChoice::Model => Self::Model {
-                model: Box::new(set.model.clone()),
+                model: Box::new(set.model().clone()),
                 xi: *xi0,
             },
         }

@@ -34,7 +34,7 @@ impl Containment {
     /// From a set file's tube blocks.
     pub fn new(set: &TubeSet) -> Result<Self, String> {
         let mut blocks = Vec::new();
-        for b in &set.file.tube.blocks {
+        for b in &set.file().tube.blocks {
             let n = b.states.len();
             let m = b.generators.first().map_or(0, |r| r.len());
             let g = DMatrix::from_fn(n, m, |i, j| b.generators[i][j]);

@@ -16,7 +16,7 @@ fn line(label: &str, role: Role, points: Vec<(f64, f64)>) -> Shape {
 }
 
 fn road_and_obstacles(ctx: &Context, s_range: (f64, f64)) -> Vec<Shape> {
-    let (lo, hi) = ctx.robust_set.file.vehicle.envelope.e_y;
+    let (lo, hi) = ctx.robust_set.file().vehicle.envelope.e_y;
     let mut v = vec![
         line(
             "road edge",
@@ -55,7 +55,7 @@ fn s_range(paths: &[&[(f64, f64)]]) -> (f64, f64) {
 
 /// Half-widths of Z per state (its box hull).
 fn tube_radius(ctx: &Context) -> &[f64] {
-    &ctx.robust_set.file.tube.box_radius
+    &ctx.robust_set.file().tube.box_radius
 }
 
 /// Trajectory of trial 0: nominal plan, actual path and ξ̄ ± Z in e_y, per controller.
@@ -106,7 +106,7 @@ fn series(tr: &Trace, f: impl Fn(usize) -> f64) -> Vec<(f64, f64)> {
 /// States of the robust run of trial 0 against time: actual, nominal, ξ̄ ± Z and Ξ.
 pub fn states(ctx: &Context, run: &RunResult) -> Option<Figure> {
     let tr = run.trace.as_ref()?;
-    let env = &ctx.robust_set.file.vehicle.envelope;
+    let env = &ctx.robust_set.file().vehicle.envelope;
     let bounds = [env.vy_p, env.vx_p, env.yaw_rate, env.e_psi, env.e_y];
     let z = tube_radius(ctx);
     let (t0, t1) = (tr.t[0], *tr.t.last()?);
@@ -176,22 +176,22 @@ pub fn inputs(ctx: &Context, runs: &[&RunResult]) -> Option<Figure> {
                 line(
                     "U",
                     Role::Envelope,
-                    vec![(t0, set.actuator_hi[j]), (t1, set.actuator_hi[j])],
+                    vec![(t0, set.actuator_hi()[j]), (t1, set.actuator_hi()[j])],
                 ),
                 line(
                     "",
                     Role::Envelope,
-                    vec![(t0, set.actuator_lo[j]), (t1, set.actuator_lo[j])],
+                    vec![(t0, set.actuator_lo()[j]), (t1, set.actuator_lo()[j])],
                 ),
                 line(
                     "Ū",
                     Role::Tightened,
-                    vec![(t0, set.input_hi[j]), (t1, set.input_hi[j])],
+                    vec![(t0, set.input_hi()[j]), (t1, set.input_hi()[j])],
                 ),
                 line(
                     "",
                     Role::Tightened,
-                    vec![(t0, set.input_lo[j]), (t1, set.input_lo[j])],
+                    vec![(t0, set.input_lo()[j]), (t1, set.input_lo()[j])],
                 ),
             ];
             for r in runs {

@@ -59,45 +59,16 @@ pub struct IterationLimits {
 }
 
 /// Generators of the disturbance plus Lipschitz box for the radii `r` of the current set,
-/// restricted to a block: W_d,b ⊕ B_b(r).
+/// restricted to a block: W_d,b ⊕ B_b(r) (the runtime's
+/// [`ErrorDynamics::step_disturbance`](tubesynth_runtime::certificate::ErrorDynamics), which
+/// the certificate check uses too).
 pub fn step_disturbance(
     d: &TubeDesign,
     mode: Mode,
     states: &[usize],
     r: &DVector<f64>,
 ) -> DMatrix<f64> {
-    let nb = states.len();
-    let sub = |m: &DMatrix<f64>| DMatrix::from_fn(nb, nb, |i, j| m[(states[i], states[j])]);
-    let gamma_b = sub(&d.gamma);
-    match mode {
-        Mode::Componentwise => {
-            let q = d.jbar() * r;
-            let qb = DVector::from_fn(nb, |i, _| q[states[i]]);
-            if d.w_is_rate {
-                let wb = DVector::from_fn(nb, |i, _| d.w_max[states[i]]);
-                &gamma_b * DMatrix::from_diagonal(&(wb + qb))
-            } else {
-                let mut g = DMatrix::zeros(nb, 2 * nb);
-                g.columns_mut(0, nb).copy_from(&sub(&d.w_generators));
-                g.columns_mut(nb, nb)
-                    .copy_from(&(&gamma_b * DMatrix::from_diagonal(&qb)));
-                g
-            }
-        }
-        Mode::Paper => {
-            let t = d.bounds.lipschitz_d * r.norm();
-            if d.w_is_rate {
-                let mut g = DMatrix::zeros(nb, 2 * nb);
-                g.columns_mut(0, nb).copy_from(&sub(&d.w_generators));
-                g.columns_mut(nb, nb)
-                    .copy_from(&(DMatrix::<f64>::identity(nb, nb) * t));
-                g
-            } else {
-                let wb = DVector::from_fn(nb, |i, _| d.w_max[states[i]] + t);
-                DMatrix::from_diagonal(&wb)
-            }
-        }
-    }
+    d.dynamics(mode).step_disturbance(states, r)
 }
 
 fn drop_zero_columns(g: DMatrix<f64>) -> DMatrix<f64> {
@@ -125,6 +96,7 @@ pub fn algorithm1_observed(
     observe: &mut dyn FnMut(usize, &[DMatrix<f64>]),
 ) -> Result<Algorithm1, TubeError> {
     let n = d.ak.nrows();
+    let dynamics = d.dynamics(mode);
     let mut gens: Vec<DMatrix<f64>> = d
         .blocks
         .iter()
@@ -137,7 +109,7 @@ pub fn algorithm1_observed(
         for (b, g) in d.blocks.iter().zip(gens.iter_mut()) {
             let nb = b.states.len();
             let ab = DMatrix::from_fn(nb, nb, |i, j| d.ak[(b.states[i], b.states[j])]);
-            let w = step_disturbance(d, mode, &b.states, &r);
+            let w = dynamics.step_disturbance(&b.states, &r);
             let mapped = &ab * &*g;
             let mut new = DMatrix::zeros(nb, mapped.ncols() + w.ncols());
             new.columns_mut(0, mapped.ncols()).copy_from(&mapped);

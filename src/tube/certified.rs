@@ -19,8 +19,8 @@ use nalgebra::{DMatrix, DVector};
 use std::time::{Duration, Instant};
 
 /// Relative safety margin of every certified inequality (radii ≤ r̄, W̃ containment, the
-/// tightened bounds): far above the rounding of sums of ≤ 10⁶ terms (≈ 10⁻¹⁰ relative).
-pub const CERT_MARGIN: f64 = 1e-9;
+/// tightened bounds), defined with the runtime's certificate check that re-checks them.
+pub use tubesynth_runtime::certificate::CERT_MARGIN;
 /// A disturbance set whose smallest singular value is below this fraction of its largest is
 /// fattened by a cube of that relative size (sound: a larger W̃ only enlarges Z) so that 0
 /// lies in its interior, as the closing needs.
@@ -127,33 +127,13 @@ impl Tube {
     }
 }
 
-/// Check that A_K, Γ and W_d have no entry coupling two blocks.
+/// Check that A_K, Γ and W_d have no entry coupling two blocks (the runtime's check, which the
+/// set-file certificate runs too).
 pub fn check_blocks(d: &TubeDesign) -> Result<(), TubeError> {
-    let n = d.ak.nrows();
-    let mut owner = vec![usize::MAX; n];
-    for (k, b) in d.blocks.iter().enumerate() {
-        for &s in &b.states {
-            owner[s] = k;
-        }
-    }
-    if owner.contains(&usize::MAX) {
-        return Err(TubeError::Input(
-            "the blocks do not cover every state".into(),
-        ));
-    }
-    for (name, m) in [("A_K", &d.ak), ("Γ", &d.gamma), ("W_d", &d.w_generators)] {
-        for i in 0..n {
-            for j in 0..n {
-                if owner[i] != owner[j] && m[(i, j)] != 0.0 {
-                    return Err(TubeError::Input(format!(
-                        "{name} couples {} and {} across the blocks; use one full design",
-                        STATE_NAMES[i], STATE_NAMES[j]
-                    )));
-                }
-            }
-        }
-    }
-    Ok(())
+    let states: Vec<&[usize]> = d.blocks.iter().map(|b| b.states.as_slice()).collect();
+    d.dynamics(Mode::Componentwise)
+        .check_blocks(&states)
+        .map_err(|e| TubeError::Input(e.problem().to_string()))
 }
 
 /// W̃_b = W_d,b ⊕ B_b(r̄), fattened if it is flat.

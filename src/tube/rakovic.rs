@@ -12,9 +12,10 @@
 //! With W a zonotope G[−1,1]^m with facets aᵢᵀw ≤ bᵢ, the smallest such α for a given s is exact: α_s = maxᵢ h_W((A^s)ᵀaᵢ)/bᵢ = maxᵢ ‖aᵢᵀ A^s G‖₁ / bᵢ.
 
 use super::TubeError;
-use crate::polytope::{Zonotope, ZonotopeLimits};
+use crate::polytope::Zonotope;
 use nalgebra::{DMatrix, DVector};
 use std::time::Instant;
+use tubesynth_runtime::certificate::zonotope::{self, FacetError};
 
 /// Relative enlargement of the computed α_s before it is used and stored: it absorbs the
 /// rounding of the products A^s G (≤ s·n unit roundoffs, far below this for s ≤ 10⁵) and
@@ -52,19 +53,17 @@ pub enum ClosingOutcome {
     Limit(String),
 }
 
-/// Facets (aᵢ, bᵢ) of W = G[−1,1]^m; W must be full-dimensional.
+/// Facets (aᵢ, bᵢ) of W = G[−1,1]^m; W must be full-dimensional. The runtime's exact
+/// enumeration ([`tubesynth_runtime::certificate::zonotope::facets`]), so that the closing
+/// computes α_s from the same normals the certificate check uses.
 pub fn facets_of(w: &DMatrix<f64>) -> Result<(DMatrix<f64>, DVector<f64>), TubeError> {
-    let n = w.nrows();
-    let z = Zonotope::new(DVector::zeros(n), w.clone())?;
-    let p = z.to_polytope(&ZonotopeLimits::default())?;
-    let h = p.hrep()?;
-    if h.n_eq() > 0 || h.n_ineq() == 0 {
-        return Err(TubeError::Input(format!(
-            "the disturbance set is flat (dimension below {n}): the Raković closing needs 0 \
-             in its interior — give every component a positive bound"
-        )));
+    match zonotope::facets(w) {
+        Ok(f) => Ok((f.a, f.b)),
+        Err(e @ FacetError::Flat(_)) => {
+            Err(TubeError::Input(format!("the disturbance set is {e}")))
+        }
+        Err(e) => Err(TubeError::Limit(format!("the disturbance set is {e}"))),
     }
-    Ok((h.a.clone(), h.b.clone()))
 }
 
 /// α_s = maxᵢ ‖aᵢᵀ P‖₁ / bᵢ for P = A^s G.

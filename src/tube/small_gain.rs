@@ -19,24 +19,9 @@ use super::TubeError;
 use crate::vehicle::{spectral_radius, TubeDesign, STATE_NAMES};
 use nalgebra::{DMatrix, DVector};
 
-/// How the nonlinearity is bounded (SPEC §7).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Mode {
-    /// |Γ(g(ξ) − g(ξ̄))| ≤ |Γ| J̄ |e|, held as the parallelotope Γ · box(J̄ r).
-    Componentwise,
-    /// The paper's (18): a cube of half-width L_d · ‖e‖₂.
-    Paper,
-}
-
-impl Mode {
-    /// `componentwise` or `paper`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Mode::Componentwise => "componentwise",
-            Mode::Paper => "paper",
-        }
-    }
-}
+/// How the nonlinearity is bounded (SPEC §7): the runtime crate's [`BoundMode`], which the
+/// set-file check shares (one definition of what each mode means).
+pub use tubesynth_runtime::certificate::BoundMode as Mode;
 
 /// The radius recursion and its fixed point.
 #[derive(Debug, Clone, PartialEq)]

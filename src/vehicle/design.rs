@@ -12,6 +12,7 @@ use super::{
     LON_INPUTS,
 };
 use nalgebra::{DMatrix, DVector};
+use tubesynth_runtime::certificate::{BoundMode, ErrorDynamics};
 
 /// The derived quantities of one vehicle file.
 #[derive(Debug, Clone)]
@@ -144,6 +145,21 @@ impl TubeDesign {
     /// J̄ as a dynamic matrix.
     pub fn jbar(&self) -> DMatrix<f64> {
         DMatrix::from_fn(6, 6, |i, j| self.bounds.jbar[(i, j)])
+    }
+
+    /// The error dynamics e⁺ = A_K e + Γ(g(ξ) − g(ξ̄)) + w with the bound of `mode`, as the
+    /// runtime's certificate check sees them.
+    pub fn dynamics(&self, mode: BoundMode) -> ErrorDynamics {
+        ErrorDynamics {
+            mode,
+            ak: self.ak.clone(),
+            gamma: self.gamma.clone(),
+            w_generators: self.w_generators.clone(),
+            w_max: self.w_max.clone(),
+            w_is_rate: self.w_is_rate,
+            jbar: self.jbar(),
+            lipschitz_d: self.bounds.lipschitz_d,
+        }
     }
 }
 

@@ -15,6 +15,10 @@ pub enum SchemaError {
     /// Malformed RON (with line and column).
     #[error("malformed RON: {0}")]
     Ron(#[from] ron::error::SpannedError),
+    /// A valid tube set file whose certificate or tightened sets fail the check of
+    /// [`crate::certificate`]: names the field and the inequality.
+    #[error("the certificate check failed: {0}")]
+    Certificate(#[from] crate::certificate::CertificateError),
     /// Well-formed but not a valid file of this schema: names the field.
     #[error("{field}: {problem}")]
     Invalid {

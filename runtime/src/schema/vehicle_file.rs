@@ -184,6 +184,12 @@ impl VehicleFile {
         }
     }
 
+    /// The range checks of [`VehicleFile::parse`] on a record that is already parsed, such
+    /// as the one a set file embeds; the message names the field.
+    pub fn check_ranges(&self) -> Result<(), String> {
+        self.validate().map_err(|(_, message)| message)
+    }
+
     /// Every range check, as (field path, message).
     fn validate(&self) -> Result<(), (Vec<&'static str>, String)> {
         let bad = |path: Vec<&'static str>, m: String| Err((path, m));

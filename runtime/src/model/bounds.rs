@@ -16,8 +16,12 @@
 //! | (4,1) | e_psi | max \|e_psi\| |
 //!
 //! with c = 2bC_α/I_z and Δv = vx − v̄. The (vy, ψ̇) polygon is the box intersected with the
-//! slip slab |vy − (p+b)ψ̇| ≤ tan(α_max) v_min (exact vertices); a linear function's largest
-//! modulus on it is attained at a vertex. Every value is enlarged by [`ROUNDING_MARGIN`] to cover
+//! slip slab |vy − (p+b)ψ̇| ≤ tan(α_max) v_min; a linear function's largest modulus on it is
+//! attained at a vertex. Its vertices are found directly: every vertex is the crossing of two of
+//! the six boundary lines (a box side with another box side or with a slab side — the two slab
+//! sides are parallel), so the twelve crossings that satisfy all six inequalities (to
+//! [`VERTEX_TOLERANCE`], far above their rounding) contain every vertex; a crossing kept by the
+//! tolerance but just outside only raises the maximum, so the bound stays sound. Every value is enlarged by [`ROUNDING_MARGIN`] to cover
 //! floating-point rounding, so the bound is sound, and it is tight (attained on Ξ's boundary).
 //! By the mean-value theorem on the convex Ξ, |g(ξ) − g(ξ̄)| ≤ J̄ |ξ − ξ̄| componentwise, and
 //! |Γ(g(ξ) − g(ξ̄))| ≤ |Γ| J̄ |ξ − ξ̄|.
@@ -26,11 +30,13 @@
 //! ‖J‖₂ ≤ ‖ |J| ‖₂ ≤ ‖J̄‖₂, so L = ‖J̄‖₂ is sound; likewise L_d = ‖ |Γ| J̄ ‖₂ ≥ Lip(Γg).
 
 use super::{BicycleModel, Envelope, VehicleError};
-use crate::polytope::{HRep, Polytope, PolytopeError};
-use nalgebra::{DMatrix, DVector, SMatrix};
+use nalgebra::SMatrix;
 
 /// Relative enlargement of each analytic supremum against rounding.
 pub const ROUNDING_MARGIN: f64 = 1e-12;
+/// Relative tolerance with which a crossing of two boundary lines must satisfy the polygon's
+/// inequalities to count as a vertex (crossings are computed to a few unit roundoffs).
+pub const VERTEX_TOLERANCE: f64 = 1e-12;
 
 /// The bounds of g over an envelope.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,24 +51,47 @@ pub struct NonlinearityBounds {
     pub lipschitz_d: f64,
 }
 
-/// Vertices of {(vy, ψ̇) : box, |vy − k ψ̇| ≤ slip bound} (exact polygon, from `crate::polytope`).
+/// `x ≤ b` up to [`VERTEX_TOLERANCE`] relative to the magnitudes involved.
+fn below(x: f64, b: f64, scale: f64) -> bool {
+    x <= b + VERTEX_TOLERANCE * (x.abs() + b.abs() + scale)
+}
+
+/// Vertices of {(vy, ψ̇) : box, |vy − k ψ̇| ≤ slip bound} (k > 0), as the feasible crossings
+/// of its boundary lines.
 fn lateral_polygon(env: &Envelope, k: f64) -> Result<Vec<(f64, f64)>, VehicleError> {
     let sb = env.slip_bound();
-    let a = DMatrix::from_row_slice(6, 2, &[1., 0., -1., 0., 0., 1., 0., -1., 1., -k, -1., k]);
-    let b = DVector::from_vec(vec![env.hi[0], -env.lo[0], env.hi[2], -env.lo[2], sb, sb]);
-    let err = |e: PolytopeError| VehicleError::Parameter {
-        field: "envelope",
-        problem: format!("the (vy_p, yaw_rate) region: {e}"),
+    let (v_lo, v_hi, r_lo, r_hi) = (env.lo[0], env.hi[0], env.lo[2], env.hi[2]);
+    let mut crossings = Vec::with_capacity(12);
+    for vy in [v_lo, v_hi] {
+        for r in [r_lo, r_hi] {
+            crossings.push((vy, r));
+        }
+        for c in [sb, -sb] {
+            crossings.push((vy, (vy - c) / k));
+        }
+    }
+    for r in [r_lo, r_hi] {
+        for c in [sb, -sb] {
+            crossings.push((k * r + c, r));
+        }
+    }
+    let inside = |&(vy, r): &(f64, f64)| {
+        let slip = vy - k * r;
+        let slip_scale = vy.abs() + (k * r).abs();
+        below(vy, v_hi, 0.0)
+            && below(v_lo, vy, 0.0)
+            && below(r, r_hi, 0.0)
+            && below(r_lo, r, 0.0)
+            && below(slip.abs(), sb, slip_scale)
     };
-    let p = Polytope::from_hrep(HRep::new(a, b).map_err(err)?);
-    let v = p.vertices().map_err(err)?;
-    if v.ncols() == 0 {
+    let v: Vec<(f64, f64)> = crossings.into_iter().filter(inside).collect();
+    if v.is_empty() {
         return Err(VehicleError::Parameter {
             field: "envelope",
             problem: "the slip bound excludes every (vy_p, yaw_rate) of the box".into(),
         });
     }
-    Ok(v.column_iter().map(|c| (c[0], c[1])).collect())
+    Ok(v)
 }
 
 fn max_abs(lo: f64, hi: f64) -> f64 {
