@@ -86,6 +86,24 @@ fn committed_sets_still_verify_and_match_a_fresh_synthesis() {
 }
 
 #[test]
+fn the_same_vehicle_file_gives_byte_identical_set_files() {
+    // no wall-clock time or other run-dependent content in a set file: its SHA-256 names it
+    let d = temp_dir("deterministic");
+    let vehicle = repo("examples/vehicles/gao2014.ron");
+    for out in ["first", "second"] {
+        let (code, _, err) = run_in(&d, &["synth", &vehicle, "-o", out]);
+        assert_eq!(code, Some(0), "{err}");
+    }
+    for ext in ["ron", "json"] {
+        let read = |dir: &str| std::fs::read(d.join(format!("{dir}/gao2014.tube.{ext}"))).unwrap();
+        let (a, b) = (read("first"), read("second"));
+        assert!(!a.is_empty());
+        assert!(a == b, "two syntheses of the same file differ ({ext})");
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
 fn verify_refuses_a_tampered_file_with_one_line_and_exit_1() {
     let d = temp_dir("tamper");
     let text = std::fs::read_to_string(repo("sets/gao2014.tube.json")).unwrap();
@@ -105,9 +123,9 @@ fn verify_refuses_a_tampered_file_with_one_line_and_exit_1() {
         "{err}"
     );
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-    v["version"] = serde_json::json!(2);
-    std::fs::write(d.join("v2.tube.json"), v.to_string()).unwrap();
-    let (code, _, err) = run_in(&d, &["verify", "v2.tube.json"]);
+    v["version"] = serde_json::json!(1);
+    std::fs::write(d.join("v1.tube.json"), v.to_string()).unwrap();
+    let (code, _, err) = run_in(&d, &["verify", "v1.tube.json"]);
     assert_eq!(code, Some(1));
     assert!(err.contains("version"), "{err}");
     std::fs::remove_dir_all(&d).ok();

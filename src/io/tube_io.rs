@@ -147,7 +147,6 @@ pub fn to_tube_file(s: &Synthesis, f: &VehicleFile, disturbance_margin: f64) -> 
                 .map_or(vec![], |r| r.iter().copied().collect()),
             linear_radii: s.small_gain.a.iter().copied().collect(),
             disturbance_margin,
-            seconds: s.elapsed.as_secs_f64(),
             tool_version: env!("CARGO_PKG_VERSION").into(),
             record: s
                 .iteration

@@ -12,8 +12,10 @@ use serde::{Deserialize, Serialize};
 
 /// The `format` field of a tube set file.
 pub const TUBE_FORMAT: &str = "tubesynth-tube";
-/// The version this build reads and writes.
-pub const TUBE_VERSION: u32 = 1;
+/// The version this build reads and writes. Version 2 dropped `synthesis.seconds` (the
+/// wall-clock time, which made files differ between runs); version 1 files are refused —
+/// re-run `tubesynth synth` (see `docs/set-file.md`).
+pub const TUBE_VERSION: u32 = 2;
 /// States of the vehicle model.
 pub const N_STATES: usize = 6;
 /// Inputs of the vehicle model.
@@ -197,7 +199,8 @@ pub struct IterationEntry {
     pub generators: usize,
 }
 
-/// How the synthesis went.
+/// How the synthesis went. Only deterministic content: the same inputs and tool version
+/// give the same record byte for byte (the synthesis time is printed, not stored).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SynthesisRecord {
@@ -214,8 +217,6 @@ pub struct SynthesisRecord {
     /// Largest κ (by bisection) for which κ·W_d still gives a certified tube with non-empty
     /// tightened sets.
     pub disturbance_margin: f64,
-    /// Wall-clock time of the synthesis, s.
-    pub seconds: f64,
     /// The tubesynth version that wrote the file.
     pub tool_version: String,
     /// Ω₁, Ω₂, … of Algorithm 1 (for plots).
