@@ -21,6 +21,15 @@ use std::path::Path;
 /// let set = TubeSet::load(&path).unwrap();
 /// assert!(set.input_hi()[1] < set.actuator_hi()[1]); // Ū is strictly inside U
 /// ```
+///
+/// A checked set cannot be edited into an unchecked one:
+///
+/// ```compile_fail
+/// # use tubesynth_runtime::TubeSet;
+/// # let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../sets/gao2014.tube.json");
+/// let mut set = TubeSet::load(&path).unwrap();
+/// set.y_z = 0.0; // error[E0616]: field `y_z` of struct `TubeSet` is private
+/// ```
 #[derive(Debug, Clone)]
 pub struct TubeSet {
     pub(crate) file: TubeFile,
