@@ -1,12 +1,28 @@
-//! Load `sets/gao2014.tube.ron` with the runtime crate and run one MPC step with an obstacle
-//! ahead, then apply the ancillary law: what a controller does every sampling period.
+//! Load `sets/gao2014.tube.ron` with the runtime crate — which re-checks its certificate and
+//! tightened sets and refuses a file that fails — and run one MPC step with an obstacle ahead,
+//! then apply the ancillary law: what a controller does every sampling period.
 //!
 //! `cargo run --release --example load_set`
 
 use tubesynth_runtime::{Mpc, MpcSettings, Obstacle, TubeSet};
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() {
+    // errors as one line (a refused set file names the field and the inequality)
+    if let Err(e) = run() {
+        eprintln!("load_set: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn run() -> Result<(), Box<dyn std::error::Error>> {
+    let started = std::time::Instant::now();
     let set = TubeSet::load(std::path::Path::new("sets/gao2014.tube.ron"))?;
+    let c = &set.certificate().certificate;
+    println!(
+        "checked in {:.1} ms: A_K Z ⊕ W_d ⊕ B(Z) ⊆ Z (radius slack {:.2e}), Ξ̄ ⊆ Ξ ⊖ Z, Ū ⊆ U ⊖ KZ",
+        started.elapsed().as_secs_f64() * 1e3,
+        c.radius_slack
+    );
     println!(
         "loaded: Ts = {} s, v̄ = {:.2} m/s, s_Z = {:.3} m, y_Z = {:.3} m, Ū(β_yf) = [{:.3}, {:.3}]",
         set.ts(),

@@ -40,7 +40,15 @@ struct Input {
     cases: Vec<Case>,
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() {
+    // errors as one line (a refused set file names the field and the inequality)
+    if let Err(e) = run() {
+        eprintln!("mpc_timing: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn run() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let path = args
         .get(1)

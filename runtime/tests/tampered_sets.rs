@@ -279,10 +279,7 @@ fn a_tampered_file_on_disk_does_not_load_in_either_format() {
         let p = dir.join(format!("bad.tube.{ext}"));
         std::fs::write(&p, file.render(fmt).unwrap()).unwrap();
         let e = TubeSet::load(&p).unwrap_err().to_string();
-        assert!(
-            e.starts_with("the certificate check failed: tube.y_z:"),
-            "{e}"
-        );
+        assert!(e.starts_with("certificate check failed: tube.y_z:"), "{e}");
         assert!(TubeSet::from_file(file.clone()).is_err());
     }
     std::fs::remove_dir_all(&dir).ok();

@@ -17,7 +17,7 @@ pub enum SchemaError {
     Ron(#[from] ron::error::SpannedError),
     /// A valid tube set file whose certificate or tightened sets fail the check of
     /// [`crate::certificate`]: names the field and the inequality.
-    #[error("the certificate check failed: {0}")]
+    #[error("certificate check failed: {0}")]
     Certificate(#[from] crate::certificate::CertificateError),
     /// Well-formed but not a valid file of this schema: names the field.
     #[error("{field}: {problem}")]
