@@ -284,3 +284,65 @@ fn a_tampered_file_on_disk_does_not_load_in_either_format() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Every numeric leaf of a JSON value, as a path.
+fn leaves(v: &Value, path: &mut Vec<String>, out: &mut Vec<Vec<String>>) {
+    match v {
+        Value::Number(_) => out.push(path.clone()),
+        Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                path.push(i.to_string());
+                leaves(x, path, out);
+                path.pop();
+            }
+        }
+        Value::Object(o) => {
+            for (k, x) in o {
+                path.push(k.clone());
+                leaves(x, path, out);
+                path.pop();
+            }
+        }
+        _ => {}
+    }
+}
+
+#[test]
+fn arbitrary_edits_never_panic() {
+    // seeded edits of numbers anywhere in the file, including absurd ones: each is either
+    // refused with a one-line error or loads; none may panic or hang
+    let v0 = json();
+    let mut all = Vec::new();
+    leaves(&v0, &mut Vec::new(), &mut all);
+    let mut seed = 0x5eed_u64;
+    let mut next = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    };
+    let factors = [0.0, -1.0, 0.5, 2.0, 1e300, 1e-300, 1.0 + 1e-12];
+    for _ in 0..300 {
+        let path = &all[(next() % all.len() as u64) as usize];
+        let f = factors[(next() % factors.len() as u64) as usize];
+        let mut v = v0.clone();
+        let keys: Vec<&str> = path.iter().map(|s| s.as_str()).collect();
+        let mut x = &mut v;
+        for k in &keys {
+            x = match k.parse::<usize>() {
+                Ok(i) if x.is_array() => &mut x[i],
+                _ => &mut x[*k],
+            };
+        }
+        let old = x.as_f64().unwrap();
+        *x = if x.is_u64() {
+            ((old * f).abs().min(1e6) as u64).into()
+        } else {
+            (old * f).into()
+        };
+        match TubeSet::parse(&v.to_string(), FileFormat::Json) {
+            Ok(_) => {}
+            Err(e) => assert!(!e.to_string().contains('\n'), "{path:?}: {e}"),
+        }
+    }
+}
