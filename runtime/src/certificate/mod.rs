@@ -62,18 +62,20 @@ mod error;
 pub mod record;
 pub mod tightening;
 pub mod tolerance;
+pub mod weights;
 pub mod zonotope;
 
 pub use closing::{check_tube, BlockClosing, Certificate, CheckedTube};
 pub use constraints::{constraint_rows, input_rates, input_rows};
 pub use dynamics::{BoundMode, ErrorDynamics};
 pub use error::CertificateError;
-pub use record::{error_dynamics, gain_weights, structure_blocks};
+pub use record::error_dynamics;
 pub use tightening::check_tightened;
 pub use tolerance::{
     slack_tolerance, BOUND_AGREEMENT, CERT_MARGIN, FLAT_REL, GENERATOR_AGREEMENT, MATRIX_AGREEMENT,
     MAX_FACET_SUBSETS,
 };
+pub use weights::{gain_weights, structure_blocks};
 pub use zonotope::{FacetError, Facets, ZonotopeProduct};
 
 use crate::schema::{SchemaError, SchemaFile, TubeFile};

@@ -20,51 +20,11 @@
 
 use super::constraints::{constraint_rows, input_rates};
 use super::tolerance::{BOUND_AGREEMENT, MATRIX_AGREEMENT};
+use super::weights::{gain_weights, structure_blocks};
 use super::{BoundMode, CertificateError, ErrorDynamics};
-use crate::model::{
-    discretise, nonlinearity_bounds, INPUT_NAMES, LAT, LAT_INPUT, LON, LON_INPUTS, STATE_NAMES,
-};
-use crate::schema::{Bounding, Disturbance, HRows, TubeFile, TubeGain, VehicleFile};
+use crate::model::{discretise, nonlinearity_bounds, INPUT_NAMES, STATE_NAMES};
+use crate::schema::{Bounding, Disturbance, HRows, TubeFile};
 use nalgebra::{DMatrix, DVector};
-
-/// The LQR weights of a vehicle record as full matrices (block-diagonal for `BlockDiagonal`),
-/// with the structure's name (`block` or `full`).
-pub fn gain_weights(f: &VehicleFile) -> (String, DMatrix<f64>, DMatrix<f64>) {
-    let (mut q, mut r) = (DMatrix::zeros(6, 6), DMatrix::zeros(3, 3));
-    match &f.tube_gain {
-        TubeGain::BlockDiagonal {
-            lateral,
-            longitudinal,
-        } => {
-            for (states, inputs, w) in [
-                (&LAT[..], &LAT_INPUT[..], lateral),
-                (&LON[..], &LON_INPUTS[..], longitudinal),
-            ] {
-                for (i, &s) in states.iter().enumerate() {
-                    q[(s, s)] = w.q.get(i).copied().unwrap_or(f64::NAN);
-                }
-                for (i, &u) in inputs.iter().enumerate() {
-                    r[(u, u)] = w.r.get(i).copied().unwrap_or(f64::NAN);
-                }
-            }
-            ("block".into(), q, r)
-        }
-        TubeGain::Full(w) => (
-            "full".into(),
-            DMatrix::from_diagonal(&DVector::from_column_slice(&w.q)),
-            DMatrix::from_diagonal(&DVector::from_column_slice(&w.r)),
-        ),
-    }
-}
-
-/// The blocks a gain structure implies: `(name, states)`.
-pub fn structure_blocks(structure: &str) -> Vec<(&'static str, Vec<usize>)> {
-    if structure == "full" {
-        vec![("full", (0..6).collect())]
-    } else {
-        vec![("lateral", LAT.to_vec()), ("longitudinal", LON.to_vec())]
-    }
-}
 
 pub(crate) fn matrix(rows: &[Vec<f64>]) -> DMatrix<f64> {
     let c = rows.first().map_or(0, |x| x.len());
