@@ -2,6 +2,9 @@
 //! support function of Σ A^i W in ~300 directions, with a rigorous tail bound), and the
 //! `tubesynth mrpi` command.
 
+#[allow(dead_code)]
+mod common;
+
 use nalgebra::{DMatrix, DVector};
 use std::path::PathBuf;
 use tubesynth::polytope::{Polytope, Zonotope};
@@ -333,20 +336,10 @@ fn mrpi_of_a_box_w_in_three_forms_agrees() {
 }
 
 fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("tubesynth_{name}_{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::temp_dir(name)
 }
 
 fn tubesynth(args: &[&str]) -> (bool, String, String) {
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_tubesynth"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        o.status.success(),
-        String::from_utf8_lossy(&o.stdout).into_owned(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
+    let (code, out, err) = common::tubesynth_in(&std::env::temp_dir(), args);
+    (code == Some(0), out, err)
 }
