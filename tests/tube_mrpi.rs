@@ -2,7 +2,6 @@
 //! support function of Σ A^i W in ~300 directions, with a rigorous tail bound), and the
 //! `tubesynth mrpi` command.
 
-#[allow(dead_code)]
 mod common;
 
 use nalgebra::{DMatrix, DVector};
