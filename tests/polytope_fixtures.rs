@@ -6,7 +6,6 @@ mod common;
 use common::*;
 use nalgebra::{DMatrix, DVector};
 use serde::Deserialize;
-use std::path::PathBuf;
 use tubesynth::polytope::{HRep, Polytope};
 
 #[derive(Deserialize)]
@@ -44,20 +43,7 @@ fn unit_rows(h: &H, n: usize) -> (DMatrix<f64>, DVector<f64>) {
 }
 
 fn fixtures() -> Vec<Fixture> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures");
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .expect("tests/fixtures exists")
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "json"))
-        .collect();
-    paths.sort();
-    paths
-        .iter()
-        .map(|p| {
-            serde_json::from_str(&std::fs::read_to_string(p).unwrap())
-                .unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-        })
-        .collect()
+    json_fixtures("")
 }
 
 /// The fixtures of one kind (at least `min` of them).

@@ -7,9 +7,10 @@
 //! every returned vertex within δ of an exact one and every exact vertex within δ of a returned
 //! one, δ = [`VENUM_DELTA`]·scale. The operations built on the conversion must answer too.
 
+mod common;
+
 use nalgebra::{DMatrix, DVector};
 use serde::Deserialize;
-use std::path::PathBuf;
 use tubesynth::polytope::tolerance::VENUM_DELTA;
 use tubesynth::polytope::{HRep, Polytope};
 
@@ -32,20 +33,7 @@ struct Fixture {
 }
 
 fn fixtures() -> Vec<Fixture> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/rounded");
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .expect("tests/fixtures/rounded exists")
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "json"))
-        .collect();
-    paths.sort();
-    paths
-        .iter()
-        .map(|p| {
-            serde_json::from_str(&std::fs::read_to_string(p).unwrap())
-                .unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-        })
-        .collect()
+    common::json_fixtures("rounded")
 }
 
 fn polytope(f: &Fixture) -> Polytope {
