@@ -61,6 +61,8 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import ConvexHull, HalfspaceIntersection, cKDTree
 
+from fixture_io import in_ball, on_sphere  # noqa: E402  (tools/ is on the path)
+
 try:
     import cdd
 except ImportError:  # cdd columns become "n/a"
@@ -78,17 +80,6 @@ ROUNDED_DIMS = (3, 4, 5, 6)
 
 # ----------------------------------------------------------------------------
 # inputs
-
-
-def in_ball(rng, m, n):
-    g = rng.normal(size=(m, n))
-    g /= np.linalg.norm(g, axis=1)[:, None]
-    return g * (rng.random(m) ** (1.0 / n))[:, None]
-
-
-def on_sphere(rng, m, n):
-    g = rng.normal(size=(m, n))
-    return g / np.linalg.norm(g, axis=1)[:, None]
 
 
 def tangent_planes(rng, m, n):

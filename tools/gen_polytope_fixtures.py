@@ -28,7 +28,6 @@ for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 import argparse
 import json
 import math
-import re
 import sys
 from fractions import Fraction
 
@@ -39,23 +38,10 @@ from scipy.spatial import ConvexHull, HalfspaceIntersection, cKDTree
 
 import cdd
 
+from fixture_io import qhull_version  # noqa: E402  (tools/ is on the path)
+
 TOL = 1e-9
 FORMAT = {"format": "tubesynth-fixture", "version": 1}
-
-
-def qhull_version():
-    """Qhull's version string as compiled into SciPy (read from the extension)."""
-    try:
-        import scipy.spatial._qhull as q
-
-        with open(q.__file__, "rb") as f:
-            data = f.read()
-        m = re.search(rb"qhull_r [0-9.]+ \(([0-9.]+r?) [0-9/]+\)", data)
-        if m:
-            return "Qhull " + m.group(1).decode()
-    except Exception:  # pragma: no cover - best effort only
-        pass
-    return "Qhull bundled with SciPy"
 
 
 QHULL = qhull_version()

@@ -37,7 +37,6 @@ for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import argparse
 import math
-import re
 import sys
 import time
 from fractions import Fraction
@@ -50,7 +49,7 @@ from scipy.spatial.distance import pdist
 
 import cdd
 
-from fixture_io import exit_status, warn, write  # noqa: E402  (tools/ is on the path)
+from fixture_io import exit_status, in_ball, on_sphere, qhull_version, warn, write  # noqa: E402  (tools/ is on the path)
 
 FORMAT = {"format": "tubesynth-fixture", "version": 1}
 DIGITS = 9            # significant digits of the rounded input
@@ -58,19 +57,6 @@ CLUSTER_REL = 1e-4    # an exact vertex belongs to its nearest hull vertex if cl
 HSI_REL = 1e-6        # HalfspaceIntersection vs exact: every point within this * scale of the other set
 HSI_RETRY = "Qbb Qc Q12"  # HalfspaceIntersection options when the defaults stop with a Qhull error
 ON_ROW_REL = 1e-12    # float pre-filter: slack > this * (|a||v| + |b|) is certainly > 0, else exact test
-
-
-def qhull_version():
-    try:
-        import scipy.spatial._qhull as q
-
-        with open(q.__file__, "rb") as f:
-            m = re.search(rb"qhull_r [0-9.]+ \(([0-9.]+r?) [0-9/]+\)", f.read())
-        if m:
-            return "Qhull " + m.group(1).decode()
-    except Exception:  # pragma: no cover - best effort only
-        pass
-    return "Qhull bundled with SciPy"
 
 
 QHULL = qhull_version()
@@ -134,17 +120,6 @@ CLEAN = {3000, 3012, 3018, 4001, 4012, 4018, 5000, 5012, 5018, 6000, 6012, 6018}
 def rotation(rng, n):
     q, r = np.linalg.qr(rng.normal(size=(n, n)))
     return q * np.sign(np.diag(r))
-
-
-def in_ball(rng, m, n):
-    g = rng.normal(size=(m, n))
-    g /= np.linalg.norm(g, axis=1)[:, None]
-    return g * (rng.random(m) ** (1.0 / n))[:, None]
-
-
-def on_sphere(rng, m, n):
-    g = rng.normal(size=(m, n))
-    return g / np.linalg.norm(g, axis=1)[:, None]
 
 
 def make_points(rng, n, k, dist):
