@@ -16,4 +16,5 @@ pub mod plot;
 pub mod polytope;
 pub mod sim;
 pub mod tube;
+pub mod tune;
 pub mod vehicle;

@@ -432,29 +432,49 @@ fn a_tube_with_a_shrunken_block_fails_the_certificate() {
 }
 
 #[test]
-fn disturbance_margin_matches_the_linear_scaling_of_the_tube() {
-    // Z(κ) = κ Z(1) exactly (α_s does not depend on the scale of W̃, r* is linear in w), so the
-    // margin is the smallest ratio of a constraint's half-width to the tube's need in it
-    let s = default_synthesis();
-    let t = &s.tightened;
-    let mut closed_form = f64::INFINITY;
-    for j in 0..3 {
-        let half = (t.input_hi[j] - t.input_lo[j]) / 2.0 + t.input_support[j];
-        if t.input_support[j] > 0.0 {
-            closed_form = closed_form.min(half / t.input_support[j]);
+fn closed_form_margin_brackets_the_synthesis() {
+    // Z(κ) = κ Z(1) exactly (α_s does not depend on the scale of W̃, r* is linear in w), so κ*
+    // is the smallest ratio of a constraint's room to the tube's need in it; a full synthesis
+    // just below κ* must certify and one just above must find an empty tightened set — also
+    // for a file whose W is too large (κ* < 1) and one where the slip band binds
+    use tubesynth::tube::{margin_analysis, scaled_disturbance, synthesize, TubeError};
+    let base = default_file();
+    let mut slip_bound = default_file();
+    slip_bound.envelope.alpha_max_deg = 1.2;
+    for (label, f) in [
+        ("default", base.clone()),
+        ("W × 10", scaled_disturbance(&base, 10.0)),
+        ("tight slip", slip_bound),
+    ] {
+        let m = margin_analysis(&f).unwrap();
+        let kappa = m.margin.kappa;
+        if label == "tight slip" {
+            assert_eq!(m.margin.binding, "envelope rear slip");
+        }
+        assert!(kappa.is_finite() && kappa > 0.0, "{label}: {kappa}");
+        let below = synthesize(&scaled_disturbance(&f, kappa * (1.0 - 1e-6)));
+        assert!(below.is_ok(), "{label}: κ* = {kappa}: {:?}", below.err());
+        match synthesize(&scaled_disturbance(&f, kappa * (1.0 + 1e-6))) {
+            Err(TubeError::Empty(msg)) => {
+                let name = m
+                    .margin
+                    .binding
+                    .trim_start_matches("envelope ")
+                    .trim_start_matches("input ");
+                assert!(
+                    msg.contains(name),
+                    "{label}: binding {} but {msg}",
+                    m.margin.binding
+                );
+            }
+            other => panic!("{label}: above κ* = {kappa}: {:?}", other.map(|_| ())),
         }
     }
-    for r in &t.state_rows {
-        let opposite = t.state_rows.iter().find(|q| q.a == r.a.map(|x| -x));
-        if let Some(q) = opposite {
-            closed_form = closed_form.min((r.b + q.b) / (r.tube_support + q.tube_support));
-        }
-    }
-    let kappa = tubesynth::tube::disturbance_margin(&default_file(), &mut |_| {}).unwrap();
-    assert!(kappa > 1.0);
+    let kappa = tubesynth::tube::disturbance_margin(&base, &mut |_| {}).unwrap();
+    let bisected = tubesynth::tube::bisection_margin(&base, &mut |_| {}).unwrap();
     assert!(
-        kappa <= closed_form * (1.0 + 1e-6) && kappa >= closed_form * (1.0 - 2e-3),
-        "bisection {kappa} vs closed form {closed_form}"
+        bisected <= kappa && bisected >= kappa * (1.0 - 2e-3),
+        "{bisected} vs {kappa}"
     );
 }
 

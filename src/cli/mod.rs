@@ -11,6 +11,7 @@ mod plot;
 mod poly;
 mod simulate;
 mod synth;
+mod tune;
 
 pub use error::CliError;
 
@@ -41,6 +42,8 @@ pub enum Command {
     Mrpi(mrpi::MrpiArgs),
     /// Re-check a tube set file's certificate and tightened sets from its data alone.
     Verify(synth::VerifyArgs),
+    /// The tube-gain weights with the largest disturbance margin κ*, certified and verified.
+    Tune(tune::TuneArgs),
     /// Closed-loop runs of a scenario: Pacejka (or model) plant, robust and nominal MPC.
     Simulate(simulate::SimulateArgs),
 }
@@ -55,6 +58,7 @@ pub fn run(cli: Cli, out: &mut dyn std::io::Write) -> Result<(), CliError> {
         Some(Command::Verify(args)) => synth::run_verify(args, out),
         Some(Command::Mrpi(args)) => mrpi::run(args, out),
         Some(Command::Plot(args)) => plot::run(args, out),
+        Some(Command::Tune(args)) => tune::run(args, out).map(|_| ()),
         Some(Command::Simulate(args)) => simulate::run(args, out).map(|_| ()),
     }
 }

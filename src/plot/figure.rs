@@ -91,6 +91,45 @@ pub struct LinePanel {
     pub series: Vec<(String, Vec<(f64, f64)>)>,
 }
 
+/// How the points of a scatter series are marked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Marker {
+    /// A small filled dot.
+    Dot,
+    /// A larger filled circle.
+    Circle,
+    /// A cross (×).
+    Cross,
+}
+
+/// One set of points of a scatter panel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScatterSeries {
+    /// Legend entry.
+    pub label: String,
+    /// The points.
+    pub points: Vec<(f64, f64)>,
+    /// Their marker.
+    pub marker: Marker,
+    /// Joined by a line, in the given order (a front).
+    pub joined: bool,
+    /// Colour by role.
+    pub role: Role,
+}
+
+/// Points on a pair of axes, drawn in order (the first at the back).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScatterPanel {
+    /// Caption.
+    pub title: String,
+    /// x-axis label.
+    pub x_label: String,
+    /// y-axis label.
+    pub y_label: String,
+    /// The series.
+    pub series: Vec<ScatterSeries>,
+}
+
 /// One panel of a figure.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Panel {
@@ -100,6 +139,8 @@ pub enum Panel {
     Bars(BarPanel),
     /// Lines.
     Lines(LinePanel),
+    /// Points.
+    Scatter(ScatterPanel),
 }
 
 /// Panels on a grid under one title.

@@ -9,8 +9,13 @@
 mod error;
 mod figure;
 mod render;
+mod scatter;
 pub mod tube_figure;
+pub mod tuning_figure;
 
 pub use error::PlotError;
-pub use figure::{Bar, BarPanel, Figure, LinePanel, Panel, Role, SetPanel, Shape, ShapeKind};
+pub use figure::{
+    Bar, BarPanel, Figure, LinePanel, Marker, Panel, Role, ScatterPanel, ScatterSeries, SetPanel,
+    Shape, ShapeKind,
+};
 pub use render::render_svg;

@@ -10,7 +10,7 @@ const FONT: &str = "sans-serif";
 /// Height of the figure title band, px.
 const TITLE_BAND: u32 = 40;
 
-fn colour(role: Role) -> RGBColor {
+pub(super) fn colour(role: Role) -> RGBColor {
     match role {
         Role::Envelope => RGBColor(150, 150, 150),
         Role::Tightened => RGBColor(31, 119, 180),
@@ -38,12 +38,12 @@ fn fill_opacity(role: Role) -> f64 {
     }
 }
 
-fn backend<E: std::fmt::Debug>(e: E) -> PlotError {
+pub(super) fn backend<E: std::fmt::Debug>(e: E) -> PlotError {
     PlotError::Backend(format!("{e:?}"))
 }
 
 /// Padded [lo, hi] of some values (a unit range around a single value).
-fn range(values: impl Iterator<Item = f64>) -> Result<(f64, f64), PlotError> {
+pub(super) fn range(values: impl Iterator<Item = f64>) -> Result<(f64, f64), PlotError> {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in values {
         if !v.is_finite() {
@@ -89,6 +89,7 @@ pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
                 Panel::Sets(p) => sets(area, p)?,
                 Panel::Bars(p) => bars(area, p)?,
                 Panel::Lines(p) => lines(area, p)?,
+                Panel::Scatter(p) => super::scatter::scatter(area, p)?,
             }
         }
         root.present().map_err(backend)?;
@@ -110,11 +111,11 @@ fn tick(v: f64, span: f64) -> String {
     }
 }
 
-type XyChart<'a, 'b> =
+pub(super) type XyChart<'a, 'b> =
     ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// A captioned chart on [xs] × [ys] with labelled axes and no minor grid.
-fn xy_chart<'a, 'b>(
+pub(super) fn xy_chart<'a, 'b>(
     area: &'a DrawingArea<SVGBackend<'b>, Shift>,
     title: &str,
     x_label: &str,
@@ -190,7 +191,7 @@ fn sets(area: &DrawingArea<SVGBackend, Shift>, p: &SetPanel) -> Result<(), PlotE
     legend(&mut chart, SeriesLabelPosition::UpperRight)
 }
 
-fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+pub(super) fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
     position: SeriesLabelPosition,
 ) -> Result<(), PlotError> {

@@ -29,7 +29,10 @@ pub use certified::{
     certified_tube, check_blocks, w_tilde, BlockTube, Tube, TubeSettings, CERT_MARGIN, W_FLOOR_REL,
 };
 pub use error::TubeError;
-pub use margin::{disturbance_margin, MARGIN_REL_TOL};
+pub use margin::{
+    bisection_margin, closed_form_margin, disturbance_margin, margin_analysis, scaled_disturbance,
+    ClosedMargin, MarginAnalysis, MarginLimit, MARGIN_REL_TOL,
+};
 pub use mrpi::{
     mrpi, mrpi_polytope, sum_vertex_bound, Mrpi, MrpiOutcome, MrpiPolytopeOutcome, MrpiSettings,
 };
@@ -40,4 +43,4 @@ pub use rakovic::{
 pub use series::{abs_series, AbsSeries, MAX_SERIES_TERMS, SERIES_TAIL};
 pub use small_gain::{Mode, SmallGain};
 pub use synthesis::{outer_bound, settings_of, synthesize, Synthesis};
-pub use tighten::{tighten, TightRow, Tightened};
+pub use tighten::{tighten, tube_needs, TightRow, Tightened, TubeNeeds};

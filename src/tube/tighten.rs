@@ -47,14 +47,25 @@ fn unit(i: usize) -> [f64; 6] {
     a
 }
 
-/// Tighten the envelope (with the slip gain p + b) and the inputs by the tube.
-pub fn tighten(
-    tube: &Tube,
-    env: &Envelope,
-    slip_gain: f64,
-    inputs: &InputsFile<Interval>,
-    k: &DMatrix<f64>,
-) -> Result<Tightened, TubeError> {
+/// What the tube needs of every constraint, before any is checked for emptiness: the rows of Ξ
+/// with h_Z(a) and b − h_Z(a), and h_{KZ}(±eⱼ) per input. Shared by [`tighten`] and the closed
+/// form of the disturbance margin, which scales these needs by κ.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TubeNeeds {
+    /// The rows of Ξ (box rows of the finite bounds, then the two slip rows).
+    pub state_rows: Vec<TightRow>,
+    /// h_{KZ}(eⱼ) per input, enlarged by the margin.
+    pub input_up: [f64; 3],
+    /// h_{KZ}(−eⱼ) per input, enlarged by the margin.
+    pub input_down: [f64; 3],
+    /// Half-width of Z's projection on s.
+    pub s_z: f64,
+    /// Half-width of Z's projection on e_y.
+    pub y_z: f64,
+}
+
+/// The needs of `tube` in the envelope (with the slip gain p + b) and in the inputs through K.
+pub fn tube_needs(tube: &Tube, env: &Envelope, slip_gain: f64, k: &DMatrix<f64>) -> TubeNeeds {
     let h = |a: &[f64; 6]| tube.support(&DVector::from_column_slice(a)) * (1.0 + CERT_MARGIN);
     let mut rows = Vec::new();
     for (i, name) in STATE_NAMES.iter().enumerate() {
@@ -71,7 +82,7 @@ pub fn tighten(
     let sb = env.slip_bound();
     rows.push(("rear slip ≤".into(), slip, sb));
     rows.push(("rear slip ≥".into(), slip.map(|x| -x), sb));
-    let state_rows: Vec<TightRow> = rows
+    let state_rows = rows
         .into_iter()
         .map(|(name, a, b)| {
             let t = h(&a);
@@ -84,6 +95,32 @@ pub fn tighten(
             }
         })
         .collect();
+    let (mut input_up, mut input_down) = ([0.0; 3], [0.0; 3]);
+    for j in 0..3 {
+        let kj: [f64; 6] = std::array::from_fn(|i| k[(j, i)]);
+        input_up[j] = h(&kj);
+        input_down[j] = h(&kj.map(|x| -x));
+    }
+    TubeNeeds {
+        state_rows,
+        input_up,
+        input_down,
+        s_z: h(&unit(5)),
+        y_z: h(&unit(4)),
+    }
+}
+
+/// Tighten the envelope (with the slip gain p + b) and the inputs by the tube.
+pub fn tighten(
+    tube: &Tube,
+    env: &Envelope,
+    slip_gain: f64,
+    inputs: &InputsFile<Interval>,
+    k: &DMatrix<f64>,
+) -> Result<Tightened, TubeError> {
+    let needs = tube_needs(tube, env, slip_gain, k);
+    let state_rows = needs.state_rows;
+    let sb = env.slip_bound();
     let mut empty: Vec<String> = Vec::new();
     for (i, name) in STATE_NAMES.iter().enumerate() {
         let hi = state_rows.iter().find(|r| r.a == unit(i));
@@ -130,9 +167,7 @@ pub fn tighten(
     let u = [inputs.beta_xf, inputs.beta_yf, inputs.beta_r];
     let (mut input_lo, mut input_hi, mut input_support) = ([0.0; 3], [0.0; 3], [0.0; 3]);
     for (j, name) in INPUT_NAMES.iter().enumerate() {
-        let kj: [f64; 6] = std::array::from_fn(|i| k[(j, i)]);
-        let up = h(&kj);
-        let down = h(&kj.map(|x| -x));
+        let (up, down) = (needs.input_up[j], needs.input_down[j]);
         input_lo[j] = u[j].0 + down;
         input_hi[j] = u[j].1 - up;
         input_support[j] = up.max(down);
@@ -159,7 +194,7 @@ pub fn tighten(
         input_lo,
         input_hi,
         input_support,
-        s_z: h(&unit(5)),
-        y_z: h(&unit(4)),
+        s_z: needs.s_z,
+        y_z: needs.y_z,
     })
 }
