@@ -58,6 +58,8 @@ pub enum OptimiserArg {
     NelderMead,
     /// argmin's particle swarm, 24 particles.
     ParticleSwarm,
+    /// The swarm on half the budget, then Nelder–Mead from its best designs.
+    Hybrid,
 }
 
 fn settings_of(args: &TuneArgs) -> Result<TuneSettings, CliError> {
@@ -74,6 +76,7 @@ fn settings_of(args: &TuneArgs) -> Result<TuneSettings, CliError> {
         optimiser: match args.optimiser {
             OptimiserArg::NelderMead => Optimiser::NelderMead,
             OptimiserArg::ParticleSwarm => Optimiser::ParticleSwarm,
+            OptimiserArg::Hybrid => Optimiser::Hybrid,
         },
         budget: args.budget,
         seed: args.seed,

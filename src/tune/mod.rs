@@ -24,10 +24,12 @@
 //! Z(1). The winner is synthesised again in full and its set file verified before anything is
 //! written (the CLI, `tubesynth tune`).
 
+mod nelder_mead;
 mod objective;
 mod report;
 mod search;
 mod space;
+mod swarm;
 mod tuned_file;
 mod tuner;
 

@@ -1,4 +1,5 @@
-//! The search: argmin's Nelder–Mead (multi-start, with restarts) or particle swarm, over the
+//! The search: argmin's Nelder–Mead (multi-start, with restarts), its particle swarm, or the
+//! swarm followed by Nelder–Mead from the swarm's best designs (the default, `hybrid`), over the
 //! log-weights, under an evaluation budget and a time limit.
 //!
 //! Every evaluation is logged as a [`Trial`] in a deterministic order, so the same seed gives
@@ -11,19 +12,20 @@
 //!   brings no gain it jumps to a new uniform point. Logs are concatenated in start order.
 //! * **Particle swarm.** One swarm; the particles of one generation are evaluated in parallel
 //!   and logged in particle order.
+//! * **Hybrid.** Half the budget for the swarm, then Nelder–Mead from the file's weights and the
+//!   swarm's best designs that lie at least [`SIMPLEX_STEP`] apart: the swarm finds the basin
+//!   (the binding constraint), the simplex climbs it.
 //!
 //! A time limit makes the trial list depend on the machine's speed, so determinism holds for
 //! budget-limited runs only.
 
+use super::nelder_mead::{nelder_mead, nelder_mead_from};
 use super::objective::{evaluate, Evaluation};
-use super::space::{SearchSpace, LOG10_HI, LOG10_LO};
+use super::space::SearchSpace;
+use super::swarm::swarm;
 use super::TuneError;
 use crate::vehicle::VehicleFile;
-use argmin::core::{CostFunction, Error as ArgminError, Executor};
-use argmin::solver::neldermead::NelderMead;
-use argmin::solver::particleswarm::ParticleSwarm;
-use rand::{Rng, SeedableRng};
-use rand_xoshiro::Xoshiro256PlusPlus;
+use argmin::core::{CostFunction, Error as ArgminError};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -44,6 +46,8 @@ pub enum Optimiser {
     NelderMead,
     /// argmin's particle swarm.
     ParticleSwarm,
+    /// The swarm, then Nelder–Mead from its best designs.
+    Hybrid,
 }
 
 impl Optimiser {
@@ -52,6 +56,7 @@ impl Optimiser {
         match self {
             Optimiser::NelderMead => "nelder-mead",
             Optimiser::ParticleSwarm => "particle-swarm",
+            Optimiser::Hybrid => "hybrid",
         }
     }
 }
@@ -74,17 +79,43 @@ pub enum StopReason {
     TimeLimit,
 }
 
+/// What every run of one search shares.
+#[derive(Clone, Copy)]
+pub(super) struct Context<'a> {
+    pub(super) file: &'a VehicleFile,
+    pub(super) space: &'a SearchSpace,
+    pub(super) deadline: Option<Instant>,
+    pub(super) progress: &'a (dyn Fn(&Evaluation) + Sync),
+}
+
+impl<'a> Context<'a> {
+    /// A run with its own budget and log.
+    pub(super) fn run(&self, budget: usize) -> Run<'a> {
+        Run {
+            file: self.file,
+            space: self.space,
+            budget,
+            used: AtomicUsize::new(0),
+            run_start: AtomicUsize::new(0),
+            deadline: self.deadline,
+            log: Mutex::new(Vec::new()),
+            error: Mutex::new(None),
+            progress: self.progress,
+        }
+    }
+}
+
 /// The shared state of one search thread: its budget, its log, the first hard error.
-struct Run<'a> {
+pub(super) struct Run<'a> {
     file: &'a VehicleFile,
-    space: &'a SearchSpace,
+    pub(super) space: &'a SearchSpace,
     budget: usize,
-    used: AtomicUsize,
+    pub(super) used: AtomicUsize,
     /// `used` when the current optimiser run started (Nelder–Mead's first dim+1 calls are its
     /// initial simplex, which argmin evaluates with `unwrap`, so they are never refused).
-    run_start: AtomicUsize,
+    pub(super) run_start: AtomicUsize,
     deadline: Option<Instant>,
-    log: Mutex<Vec<Trial>>,
+    pub(super) log: Mutex<Vec<Trial>>,
     error: Mutex<Option<TuneError>>,
     progress: &'a (dyn Fn(&Evaluation) + Sync),
 }
@@ -94,11 +125,11 @@ struct Run<'a> {
 struct Stop(&'static str);
 
 impl Run<'_> {
-    fn remaining(&self) -> usize {
+    pub(super) fn remaining(&self) -> usize {
         self.budget.saturating_sub(self.used.load(Ordering::SeqCst))
     }
 
-    fn late(&self) -> bool {
+    pub(super) fn late(&self) -> bool {
         self.deadline.is_some_and(|d| Instant::now() >= d)
     }
 
@@ -119,7 +150,14 @@ impl Run<'_> {
         self.log.lock().unwrap_or_else(|p| p.into_inner()).push(t);
     }
 
-    fn into_trials(self) -> Result<Vec<Trial>, TuneError> {
+    pub(super) fn failed(&self) -> bool {
+        self.error
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .is_some()
+    }
+
+    pub(super) fn into_trials(self) -> Result<Vec<Trial>, TuneError> {
         if let Some(e) = self.error.into_inner().unwrap_or_else(|p| p.into_inner()) {
             return Err(e);
         }
@@ -127,7 +165,7 @@ impl Run<'_> {
     }
 }
 
-struct Cost<'a, 'b>(&'b Run<'a>);
+pub(super) struct Cost<'a, 'b>(pub(super) &'b Run<'a>);
 
 impl CostFunction for Cost<'_, '_> {
     type Param = Vec<f64>;
@@ -175,83 +213,6 @@ impl CostFunction for Cost<'_, '_> {
     }
 }
 
-/// A uniform point of the box.
-fn uniform(rng: &mut Xoshiro256PlusPlus, dim: usize) -> Vec<f64> {
-    (0..dim)
-        .map(|_| rng.random_range(LOG10_LO..LOG10_HI))
-        .collect()
-}
-
-/// x and x ± step·eᵢ, stepping inwards where x is near a bound.
-fn simplex_around(x: &[f64]) -> Vec<Vec<f64>> {
-    let mut s = vec![x.to_vec()];
-    for i in 0..x.len() {
-        let mut y = x.to_vec();
-        y[i] += if x[i] + SIMPLEX_STEP <= LOG10_HI {
-            SIMPLEX_STEP
-        } else {
-            -SIMPLEX_STEP
-        };
-        s.push(y);
-    }
-    s
-}
-
-fn best_of(trials: &[Trial], space: &SearchSpace) -> Option<(Vec<f64>, f64)> {
-    trials
-        .iter()
-        .map(|t| {
-            (
-                t.x.clone(),
-                t.eval.cost() + BOUND_PENALTY * space.excess(&t.x),
-            )
-        })
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-}
-
-fn nelder_mead_start(
-    run: &Run<'_>,
-    mut x: Vec<f64>,
-    seed: u64,
-) -> Result<Option<StopReason>, TuneError> {
-    let dim = run.space.dim();
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    let mut best = f64::INFINITY;
-    loop {
-        if run.remaining() <= dim {
-            return Ok(Some(StopReason::Budget));
-        }
-        if run.late() {
-            return Ok(Some(StopReason::TimeLimit));
-        }
-        let solver = NelderMead::new(simplex_around(&x))
-            .with_sd_tolerance(NM_SD_TOL)
-            .map_err(|e| TuneError::Settings(e.to_string()))?;
-        run.run_start
-            .store(run.used.load(Ordering::SeqCst), Ordering::SeqCst);
-        // an Err here is the budget or the time limit (or a hard error, kept in `run.error`)
-        let _ = Executor::new(Cost(run), solver)
-            .configure(|s| s.max_iters(u64::MAX))
-            .run();
-        if run
-            .error
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .is_some()
-        {
-            return Ok(None);
-        }
-        let log = run.log.lock().unwrap_or_else(|p| p.into_inner());
-        match best_of(&log, run.space) {
-            Some((bx, bc)) if bc < best - 1e-9 * best.abs().max(1.0) => {
-                best = bc;
-                x = bx;
-            }
-            _ => x = uniform(&mut rng, dim),
-        }
-    }
-}
-
 /// The settings of one search.
 #[derive(Debug, Clone, Copy)]
 pub struct SearchPlan {
@@ -269,6 +230,26 @@ pub struct SearchPlan {
     pub deadline: Option<Instant>,
 }
 
+/// The file's point, then the best trials (by cost, then order) at least [`SIMPLEX_STEP`]
+/// apart in every-coordinate distance, `count` in all.
+fn distinct_best(x0: &[f64], trials: &[Trial], space: &SearchSpace, count: usize) -> Vec<Vec<f64>> {
+    let mut order: Vec<usize> = (0..trials.len()).collect();
+    let cost = |i: usize| trials[i].eval.cost() + BOUND_PENALTY * space.excess(&trials[i].x);
+    order.sort_by(|&a, &b| cost(a).total_cmp(&cost(b)).then(a.cmp(&b)));
+    let mut picked = vec![x0.to_vec()];
+    for i in order {
+        if picked.len() >= count {
+            break;
+        }
+        let x = &trials[i].x;
+        let far = |y: &Vec<f64>| x.iter().zip(y).any(|(a, b)| (a - b).abs() >= SIMPLEX_STEP);
+        if picked.iter().all(far) {
+            picked.push(x.clone());
+        }
+    }
+    picked
+}
+
 /// Search from `x0` (the file's point). Returns the trials in their deterministic order and
 /// why the search stopped.
 pub fn search(
@@ -278,69 +259,26 @@ pub fn search(
     plan: &SearchPlan,
     progress: &(dyn Fn(&Evaluation) + Sync),
 ) -> Result<(Vec<Trial>, StopReason), TuneError> {
-    let dim = space.dim();
-    let new_run = |budget: usize| Run {
+    let ctx = Context {
         file: f,
         space,
-        budget,
-        used: AtomicUsize::new(0),
-        run_start: AtomicUsize::new(0),
         deadline: plan.deadline,
-        log: Mutex::new(Vec::new()),
-        error: Mutex::new(None),
         progress,
     };
     match plan.optimiser {
-        Optimiser::NelderMead => {
-            let starts = plan.starts.clamp(1, (plan.budget / (dim + 1)).max(1));
-            let mut seeder = Xoshiro256PlusPlus::seed_from_u64(plan.seed);
-            let points: Vec<(Vec<f64>, u64, usize)> = (0..starts)
-                .map(|i| {
-                    let share = plan.budget / starts + usize::from(i < plan.budget % starts);
-                    let x = if i == 0 {
-                        x0.to_vec()
-                    } else {
-                        uniform(&mut seeder, dim)
-                    };
-                    (x, seeder.random::<u64>(), share)
-                })
-                .collect();
-            let results: Vec<Result<(Vec<Trial>, Option<StopReason>), TuneError>> = points
-                .into_par_iter()
-                .map(|(x, seed, share)| {
-                    let run = new_run(share);
-                    let stop = nelder_mead_start(&run, x, seed)?;
-                    Ok((run.into_trials()?, stop))
-                })
-                .collect();
-            let mut trials = Vec::new();
-            let mut reason = StopReason::Budget;
-            for r in results {
-                let (t, stop) = r?;
-                trials.extend(t);
-                if stop == Some(StopReason::TimeLimit) {
-                    reason = StopReason::TimeLimit;
-                }
+        Optimiser::NelderMead => nelder_mead(&ctx, x0, plan.starts, plan.budget, plan.seed),
+        Optimiser::ParticleSwarm => swarm(&ctx, plan.particles, plan.budget, plan.seed),
+        Optimiser::Hybrid => {
+            let first = plan.budget / 2;
+            let (mut trials, stop) = swarm(&ctx, plan.particles, first, plan.seed)?;
+            if stop == StopReason::TimeLimit {
+                return Ok((trials, stop));
             }
-            Ok((trials, reason))
-        }
-        Optimiser::ParticleSwarm => {
-            let particles = plan.particles.clamp(2, plan.budget.max(2));
-            let run = new_run(plan.budget);
-            let swarm = ParticleSwarm::new((vec![LOG10_LO; dim], vec![LOG10_HI; dim]), particles)
-                .with_rng_generator(Xoshiro256PlusPlus::seed_from_u64(plan.seed));
-            let generations = (plan.budget / particles).saturating_sub(1) as u64;
-            let _ = Executor::new(Cost(&run), swarm)
-                .configure(|s| s.max_iters(generations))
-                .run();
-            let late = run.late();
-            let trials = run.into_trials()?;
-            let reason = if late {
-                StopReason::TimeLimit
-            } else {
-                StopReason::Budget
-            };
-            Ok((trials, reason))
+            let rest = plan.budget.saturating_sub(trials.len());
+            let starts = distinct_best(x0, &trials, space, plan.starts);
+            let (more, stop) = nelder_mead_from(&ctx, starts, rest, plan.seed.wrapping_add(1))?;
+            trials.extend(more);
+            Ok((trials, stop))
         }
     }
 }
