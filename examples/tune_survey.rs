@@ -74,7 +74,7 @@ fn main() {
         for &v in &SPEEDS {
             for &mu in &MUS {
                 let f = point(car, v, mu);
-                let before = evaluate(&f, &f.tube_gain).expect("the survey files are valid");
+                let before = evaluate(&f, &f.tube_gain, None).expect("the survey files are valid");
                 points += 1;
                 let ok_before = before.certifies();
                 certified_before += usize::from(ok_before);

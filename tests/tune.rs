@@ -161,9 +161,13 @@ fn a_hopeless_file_fails_in_one_line_and_reports_certified_false() {
 }
 
 #[test]
-fn the_same_seed_gives_the_same_result_with_either_optimiser() {
+fn the_same_seed_gives_the_same_result_with_every_optimiser() {
     let f = default_file();
-    for optimiser in [Optimiser::NelderMead, Optimiser::ParticleSwarm] {
+    for optimiser in [
+        Optimiser::NelderMead,
+        Optimiser::ParticleSwarm,
+        Optimiser::Hybrid,
+    ] {
         let settings = TuneSettings {
             optimiser,
             budget: 90,
@@ -195,14 +199,14 @@ fn the_same_seed_gives_the_same_result_with_either_optimiser() {
 #[test]
 fn the_tuned_file_reads_back_and_keeps_the_specification() {
     let f = default_file();
-    let before = evaluate(&f, &f.tube_gain).unwrap();
+    let before = evaluate(&f, &f.tube_gain, None).unwrap();
     let space = SearchSpace::of(&f).unwrap();
     let x: Vec<f64> = space
         .point_of(&f.tube_gain)
         .iter()
         .map(|v| v + 0.3)
         .collect();
-    let after = evaluate(&f, &space.gain_at(&x)).unwrap();
+    let after = evaluate(&f, &space.gain_at(&x), None).unwrap();
     let tuned = tuned_vehicle(&f, &after);
     let text = tuned_vehicle_text(&f, &tuned, &before, &after, "tubesynth tune x.ron").unwrap();
     assert_eq!(VehicleFile::parse(&text).unwrap(), tuned);
@@ -222,7 +226,7 @@ fn a_small_gain_failure_ranks_below_every_tube_and_by_its_rho() {
     slow.vehicle.mu = 0.2;
     slow.envelope.vx_p = (4.0, 6.0);
     slow.envelope.yaw_rate = (-0.2 * 9.81 / 5.0, 0.2 * 9.81 / 5.0);
-    let diverging = evaluate(&slow, &slow.tube_gain).unwrap();
+    let diverging = evaluate(&slow, &slow.tube_gain, None).unwrap();
     let rho = match diverging.outcome {
         Outcome::SmallGain(rho) => rho,
         ref o => panic!("expected a small-gain failure, got {o:?}"),
@@ -237,10 +241,13 @@ fn a_small_gain_failure_ranks_below_every_tube_and_by_its_rho() {
             x[i] = if s.input { 4.0 } else { -3.0 };
         }
     }
-    let soft = evaluate(&f, &space.gain_at(&x)).unwrap();
-    assert!(matches!(soft.outcome, Outcome::Failed(ref m) if m.contains("term limit")), "{soft:?}");
-    let stock = evaluate(&f, &f.tube_gain).unwrap();
-    let infeasible = evaluate(&scaled_disturbance(&f, 10.0), &f.tube_gain).unwrap();
+    let soft = evaluate(&f, &space.gain_at(&x), None).unwrap();
+    assert!(
+        matches!(soft.outcome, Outcome::Failed(ref m) if m.contains("term limit")),
+        "{soft:?}"
+    );
+    let stock = evaluate(&f, &f.tube_gain, None).unwrap();
+    let infeasible = evaluate(&scaled_disturbance(&f, 10.0), &f.tube_gain, None).unwrap();
     assert!(infeasible.margin() < 1.0);
     assert!(stock.cost() < infeasible.cost());
     assert!(infeasible.cost() < soft.cost() && soft.cost() < diverging.cost());
@@ -254,6 +261,7 @@ fn trial(margin: f64, y_z: f64) -> Trial {
             gain: f.tube_gain,
             outcome: Outcome::Margin(Figures {
                 margin,
+                objective: margin,
                 small_gain: 0.5,
                 y_z,
                 s_z: 0.1,
@@ -319,4 +327,61 @@ fn a_time_limit_stops_the_search_early() {
     assert!(t0.elapsed().as_secs_f64() < 5.0);
     assert_eq!(r.stop, tubesynth::tune::StopReason::TimeLimit);
     assert!(r.evaluations < 1_000_000 && r.after.margin() >= r.before.margin());
+}
+
+#[test]
+fn a_y_z_cap_is_one_more_constraint_of_the_objective() {
+    let f = default_file();
+    let cap = 0.234;
+    let stock = evaluate(&f, &f.tube_gain, Some(cap)).unwrap();
+    let fig = stock.figures().unwrap();
+    // y_Z(κ) = κ y_Z(1) ≤ cap: the stock design (y_Z 0.2332) may grow W by cap / y_Z only
+    assert!((fig.objective - cap / fig.y_z).abs() < 1e-12 && fig.objective < fig.margin);
+    assert_eq!(fig.binding, tubesynth::tune::Y_CAP_BINDING);
+    let settings = TuneSettings {
+        budget: 120,
+        max_y_z: Some(cap),
+        ..TuneSettings::default()
+    };
+    let r = tune(&f, &settings, &|_| {}).unwrap();
+    let after = r.after.figures().unwrap();
+    assert!(r.after.objective() > stock.objective());
+    assert!(after.objective <= after.margin && after.objective * after.y_z <= cap * (1.0 + 1e-12));
+    let bad = TuneSettings {
+        max_y_z: Some(-1.0),
+        ..settings
+    };
+    assert!(tune(&f, &bad, &|_| {})
+        .unwrap_err()
+        .to_string()
+        .contains("--max-y-z must be a positive number"));
+}
+
+#[test]
+fn the_shipped_tuned_snow_file_keeps_its_figures() {
+    // examples/vehicles/gao2014_snow80_throttle.tuned.ron (docs/tuning.md, docs/results.md):
+    // the specification is the original's, and the tuned weights give the documented tube
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/vehicles");
+    let read =
+        |n: &str| VehicleFile::parse(&std::fs::read_to_string(root.join(n)).unwrap()).unwrap();
+    let original = read("gao2014_snow80_throttle.ron");
+    let tuned = read("gao2014_snow80_throttle.tuned.ron");
+    assert_eq!(tuned.envelope, original.envelope);
+    assert_eq!(tuned.inputs, original.inputs);
+    assert_eq!(tuned.input_rates, original.input_rates);
+    assert_eq!(tuned.disturbance, original.disturbance);
+    assert_eq!(tuned.vehicle, original.vehicle);
+    let before = evaluate(&original, &original.tube_gain, None).unwrap();
+    let after = evaluate(&tuned, &tuned.tube_gain, None).unwrap();
+    let (b, a) = (before.figures().unwrap(), after.figures().unwrap());
+    assert!(
+        (b.margin - 1.426).abs() < 1e-3 && b.binding == "envelope yaw_rate",
+        "{b:?}"
+    );
+    assert!(
+        (a.margin - 1.884).abs() < 1e-3 && (a.y_z - 0.186).abs() < 1e-3,
+        "{a:?}"
+    );
+    assert!(a.margin * a.y_z <= 0.36);
+    tubesynth::tube::synthesize(&tuned).unwrap();
 }

@@ -46,6 +46,10 @@ pub struct TuneArgs {
     /// Stop the search after this many seconds (the result then depends on the machine).
     #[arg(long)]
     pub time_limit: Option<f64>,
+    /// Cap the tube's lateral half-width y_Z at this many metres: one more constraint of the
+    /// objective, for controllers whose obstacles pay y_Z (constraint (33)).
+    #[arg(long)]
+    pub max_y_z: Option<f64>,
     /// The optimiser.
     #[arg(long, value_enum, default_value_t = OptimiserArg::NelderMead)]
     pub optimiser: OptimiserArg,
@@ -81,6 +85,7 @@ fn settings_of(args: &TuneArgs) -> Result<TuneSettings, CliError> {
         budget: args.budget,
         seed: args.seed,
         time_limit,
+        max_y_z: args.max_y_z,
         ..TuneSettings::default()
     })
 }
@@ -96,6 +101,9 @@ fn command_line(args: &TuneArgs, s: &TuneSettings) -> String {
     );
     if let Some(t) = args.time_limit {
         c.push_str(&format!(" --time-limit {t}"));
+    }
+    if let Some(y) = args.max_y_z {
+        c.push_str(&format!(" --max-y-z {y}"));
     }
     c
 }
@@ -147,8 +155,9 @@ fn table(r: &TuneResult, out: &mut dyn std::io::Write) -> std::io::Result<()> {
             _ => f.map(|f| f.small_gain),
         };
         format!(
-            "{:>8} {:>8} {:>8} {:>6} {:>6} {:>6} {:>7}  {}",
+            "{:>8} {:>9} {:>8} {:>8} {:>6} {:>6} {:>6} {:>7}  {}",
             format!("{:.4}", e.margin()),
+            format!("{:.4}", e.objective()),
             opt(f.map(|f| f.y_z), 4),
             opt(f.map(|f| f.s_z), 4),
             share(0),
@@ -160,8 +169,8 @@ fn table(r: &TuneResult, out: &mut dyn std::io::Write) -> std::io::Result<()> {
     };
     writeln!(
         out,
-        "{:<7}{:>8} {:>8} {:>8} {:>6} {:>6} {:>6} {:>7}  binding",
-        "", "κ*", "y_Z m", "s_Z m", "β_xf %", "β_yf %", "β_r %", "ρ(M)"
+        "{:<7}{:>8} {:>9} {:>8} {:>8} {:>6} {:>6} {:>6} {:>7}  binding",
+        "", "κ*", "objective", "y_Z m", "s_Z m", "β_xf %", "β_yf %", "β_r %", "ρ(M)"
     )?;
     writeln!(out, "{:<7}{}", "before", row(&r.before))?;
     writeln!(out, "{:<7}{}", "after", row(&r.after))?;
@@ -228,8 +237,8 @@ pub fn run(args: TuneArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, CliE
     let progress = |e: &Evaluation| {
         bar.inc(1);
         let mut b = best.lock().unwrap_or_else(|p| p.into_inner());
-        if e.margin() > *b {
-            *b = e.margin();
+        if e.objective() > *b {
+            *b = e.objective();
             bar.set_message(format!("{:.4}", *b));
         }
     };
@@ -250,9 +259,12 @@ pub fn run(args: TuneArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, CliE
     if !r.after.certifies() {
         write_report(&args, &f.name, &r, &settings, false, out)?;
         return Err(fail(format!(
-            "no weights certify at the file's W: best κ* = {:.4} ({}), reached by {}; shrink W \
-             by that factor or widen the envelope",
-            r.after.margin(),
+            "no weights certify at the file's W{}: best κ* = {:.4} ({}), reached by {}; shrink \
+             W by that factor or widen the envelope",
+            args.max_y_z
+                .map(|y| format!(" with y_Z ≤ {y} m"))
+                .unwrap_or_default(),
+            r.after.objective(),
             r.after
                 .figures()
                 .map(|x| format!("{} binds", x.binding))

@@ -33,7 +33,7 @@ mod swarm;
 mod tuned_file;
 mod tuner;
 
-pub use objective::{evaluate, Evaluation, Figures, Outcome, KAPPA_CAP, LIMIT_COST};
+pub use objective::{evaluate, Evaluation, Figures, Outcome, KAPPA_CAP, LIMIT_COST, Y_CAP_BINDING};
 pub use report::{design_report, tune_report, weights_map, DesignReport, TuneReport};
 pub use search::{
     search, Optimiser, SearchPlan, StopReason, Trial, BOUND_PENALTY, NM_SD_TOL, SIMPLEX_STEP,

@@ -23,8 +23,11 @@ pub const KAPPA_CAP: f64 = 1e6;
 /// The figures of a design with a certified tube at the file's W.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Figures {
-    /// κ*.
+    /// κ*, the engine's disturbance margin.
     pub margin: f64,
+    /// What the tuner maximises: κ*, or min(κ*, y_cap / y_Z) under a cap y_Z ≤ y_cap (the
+    /// cap is one more constraint on the scaled tube, y_Z(κ) = κ y_Z(1)).
+    pub objective: f64,
     /// ρ(M).
     pub small_gain: f64,
     /// Half-width of Z on e_y, m.
@@ -33,7 +36,7 @@ pub struct Figures {
     pub s_z: f64,
     /// 2 h_{KZ}(±eⱼ) / range of input j (0 for a held input).
     pub input_share: [f64; 3],
-    /// The constraint that sets κ*.
+    /// The constraint that sets the objective (`obstacle y_Z cap` when the cap does).
     pub binding: String,
 }
 
@@ -61,7 +64,7 @@ impl Evaluation {
     /// The number the optimiser minimises.
     pub fn cost(&self) -> f64 {
         match &self.outcome {
-            Outcome::Margin(fig) => -fig.margin.min(KAPPA_CAP),
+            Outcome::Margin(fig) => -fig.objective.min(KAPPA_CAP),
             Outcome::Failed(_) => LIMIT_COST,
             Outcome::SmallGain(rho) => rho.max(1.0),
         }
@@ -75,6 +78,14 @@ impl Evaluation {
         }
     }
 
+    /// The objective (0 without a certified Z(1)).
+    pub fn objective(&self) -> f64 {
+        match &self.outcome {
+            Outcome::Margin(fig) => fig.objective,
+            _ => 0.0,
+        }
+    }
+
     /// The figures, when Z(1) certified.
     pub fn figures(&self) -> Option<&Figures> {
         match &self.outcome {
@@ -83,15 +94,20 @@ impl Evaluation {
         }
     }
 
-    /// A design that certifies at the file's W: κ* ≥ 1. (κ* = 1 exactly leaves zero-width
-    /// sets; the tightening reports that as empty, so equality does not count.)
+    /// A design that certifies at the file's W, within the y_Z cap if there is one: objective
+    /// > 1. (κ* = 1 exactly leaves zero-width sets; the tightening reports that as empty, so
+    /// equality does not count.)
     pub fn certifies(&self) -> bool {
-        self.margin() > 1.0
+        self.objective() > 1.0
     }
 
     /// One line: κ* and the binding constraint, or why there is no tube.
     pub fn verdict(&self) -> String {
         match &self.outcome {
+            Outcome::Margin(fig) if fig.objective < fig.margin => format!(
+                "objective {:.4} ({} binds), κ* = {:.4}",
+                fig.objective, fig.binding, fig.margin
+            ),
             Outcome::Margin(fig) => format!("κ* = {:.4}, {} binds", fig.margin, fig.binding),
             Outcome::Failed(m) => format!("no certified tube: {m}"),
             Outcome::SmallGain(rho) => format!("small-gain ρ(M) = {rho:.4} ≥ 1"),
@@ -99,9 +115,17 @@ impl Evaluation {
     }
 }
 
-/// Evaluate the file with its tube gain replaced by `gain`. Errors of the input itself (which no
-/// weights can fix) are returned; every other outcome is an [`Outcome`].
-pub fn evaluate(f: &VehicleFile, gain: &TubeGain) -> Result<Evaluation, TubeError> {
+/// The binding name of the y_Z cap.
+pub const Y_CAP_BINDING: &str = "obstacle y_Z cap";
+
+/// Evaluate the file with its tube gain replaced by `gain`, under an optional cap on y_Z (m).
+/// Errors of the input itself (which no weights can fix) are returned; every other outcome is
+/// an [`Outcome`].
+pub fn evaluate(
+    f: &VehicleFile,
+    gain: &TubeGain,
+    max_y_z: Option<f64>,
+) -> Result<Evaluation, TubeError> {
     let mut g = f.clone();
     g.tube_gain = gain.clone();
     let outcome = match margin_analysis(&g) {
@@ -115,13 +139,20 @@ pub fn evaluate(f: &VehicleFile, gain: &TubeGain) -> Result<Evaluation, TubeErro
                     0.0
                 }
             });
+            let capped = max_y_z.map_or(f64::INFINITY, |cap| cap / m.needs.y_z);
+            let (objective, binding) = if capped < m.margin.kappa {
+                (capped, Y_CAP_BINDING.to_string())
+            } else {
+                (m.margin.kappa, m.margin.binding)
+            };
             Outcome::Margin(Figures {
                 margin: m.margin.kappa,
+                objective,
                 small_gain: m.small_gain,
                 y_z: m.needs.y_z,
                 s_z: m.needs.s_z,
                 input_share,
-                binding: m.margin.binding,
+                binding,
             })
         }
         Err(TubeError::SmallGain(_)) => {

@@ -1,7 +1,7 @@
 //! The `--report` JSON of a tuning run:
 //! `{"vehicle", "objective": "margin", "before": D, "after": D, "evaluations", "seconds", "seed",
-//! "certified"}` with D = `{"margin", "small_gain", "y_z", "s_z", "input_share": [3], "binding",
-//! "weights"}`. Figures a design does not have (no tube) are `null`.
+//! "optimiser", "max_y_z", "certified"}` with D = `{"margin", "objective", "small_gain", "y_z",
+//! "s_z", "input_share": [3], "binding", "weights"}`. Figures a design does not have (no tube) are `null`.
 
 use super::objective::{Evaluation, Outcome};
 use super::tuner::{TuneResult, TuneSettings};
@@ -14,6 +14,8 @@ use std::collections::BTreeMap;
 pub struct DesignReport {
     /// κ* (0 without a certified tube at any scale).
     pub margin: f64,
+    /// The tuner's objective: κ*, or min(κ*, cap / y_Z) under `--max-y-z`.
+    pub objective: f64,
     /// ρ(M), when known.
     pub small_gain: Option<f64>,
     /// Half-width of Z on e_y, m.
@@ -47,6 +49,8 @@ pub struct TuneReport {
     pub seed: u64,
     /// The optimiser.
     pub optimiser: String,
+    /// The y_Z cap, m, if one was set.
+    pub max_y_z: Option<f64>,
     /// Whether the chosen design certifies at the file's W and its set file verified.
     pub certified: bool,
 }
@@ -71,6 +75,7 @@ pub fn design_report(e: &Evaluation) -> DesignReport {
     match &e.outcome {
         Outcome::Margin(f) => DesignReport {
             margin: f.margin,
+            objective: f.objective,
             small_gain: Some(f.small_gain),
             y_z: Some(f.y_z),
             s_z: Some(f.s_z),
@@ -80,6 +85,7 @@ pub fn design_report(e: &Evaluation) -> DesignReport {
         },
         Outcome::Failed(_) => DesignReport {
             margin: 0.0,
+            objective: 0.0,
             small_gain: None,
             y_z: None,
             s_z: None,
@@ -89,6 +95,7 @@ pub fn design_report(e: &Evaluation) -> DesignReport {
         },
         Outcome::SmallGain(rho) => DesignReport {
             margin: 0.0,
+            objective: 0.0,
             small_gain: Some(*rho),
             y_z: None,
             s_z: None,
@@ -115,6 +122,7 @@ pub fn tune_report(
         seconds: r.elapsed.as_secs_f64(),
         seed: settings.seed,
         optimiser: settings.optimiser.name().into(),
+        max_y_z: settings.max_y_z,
         certified,
     }
 }

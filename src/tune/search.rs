@@ -85,6 +85,7 @@ pub(super) struct Context<'a> {
     pub(super) file: &'a VehicleFile,
     pub(super) space: &'a SearchSpace,
     pub(super) deadline: Option<Instant>,
+    pub(super) max_y_z: Option<f64>,
     pub(super) progress: &'a (dyn Fn(&Evaluation) + Sync),
 }
 
@@ -98,6 +99,7 @@ impl<'a> Context<'a> {
             used: AtomicUsize::new(0),
             run_start: AtomicUsize::new(0),
             deadline: self.deadline,
+            max_y_z: self.max_y_z,
             log: Mutex::new(Vec::new()),
             error: Mutex::new(None),
             progress: self.progress,
@@ -115,6 +117,7 @@ pub(super) struct Run<'a> {
     /// initial simplex, which argmin evaluates with `unwrap`, so they are never refused).
     pub(super) run_start: AtomicUsize,
     deadline: Option<Instant>,
+    max_y_z: Option<f64>,
     pub(super) log: Mutex<Vec<Trial>>,
     error: Mutex<Option<TuneError>>,
     progress: &'a (dyn Fn(&Evaluation) + Sync),
@@ -136,7 +139,7 @@ impl Run<'_> {
     fn compute(&self, x: &[f64]) -> Result<(Trial, f64), ArgminError> {
         let xc = self.space.clamp(x);
         let gain = self.space.gain_at(&xc);
-        let eval = evaluate(self.file, &gain).map_err(|e| {
+        let eval = evaluate(self.file, &gain, self.max_y_z).map_err(|e| {
             let mut slot = self.error.lock().unwrap_or_else(|p| p.into_inner());
             slot.get_or_insert(TuneError::Tube(e));
             ArgminError::new(Stop("the input cannot be evaluated"))
@@ -228,6 +231,8 @@ pub struct SearchPlan {
     pub particles: usize,
     /// Stop here at the latest.
     pub deadline: Option<Instant>,
+    /// The y_Z cap of the objective.
+    pub max_y_z: Option<f64>,
 }
 
 /// The file's point, then the best trials (by cost, then order) at least [`SIMPLEX_STEP`]
@@ -263,6 +268,7 @@ pub fn search(
         file: f,
         space,
         deadline: plan.deadline,
+        max_y_z: plan.max_y_z,
         progress,
     };
     match plan.optimiser {

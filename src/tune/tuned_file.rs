@@ -39,12 +39,12 @@ pub fn tuned_vehicle_text(
     Ok(format!(
         "// {}: the tube-gain weights of {} tuned by `tubesynth tune` (docs/tuning.md); the \
          envelope, U, ΔU and W are the original's.\n\
-         // objective κ* (disturbance margin): {:.4} before → {:.4} after ({} → {})\n\
+         // objective: {:.4} before → {:.4} after ({} → {})\n\
          // command: {command}\n{body}\n",
         tuned.name,
         original.name,
-        before.margin(),
-        after.margin(),
+        before.objective(),
+        after.objective(),
         before.verdict(),
         after.verdict(),
     ))

@@ -30,6 +30,8 @@ pub struct TuneSettings {
     pub starts: usize,
     /// Particles of the swarm.
     pub particles: usize,
+    /// A cap on the tube's lateral half-width y_Z, m: one more constraint of the objective.
+    pub max_y_z: Option<f64>,
 }
 
 impl Default for TuneSettings {
@@ -41,6 +43,7 @@ impl Default for TuneSettings {
             time_limit: None,
             starts: 8,
             particles: 24,
+            max_y_z: None,
         }
     }
 }
@@ -60,6 +63,13 @@ impl TuneSettings {
             return Err(TuneError::Settings(
                 "starts must be ≥ 1 and particles ≥ 2".into(),
             ));
+        }
+        if let Some(y) = self.max_y_z {
+            if !(y.is_finite() && y > 0.0) {
+                return Err(TuneError::Settings(format!(
+                    "--max-y-z must be a positive number of metres, is {y}"
+                )));
+            }
         }
         if let Some(t) = self.time_limit {
             if t.is_zero() {
@@ -89,19 +99,19 @@ pub struct TuneResult {
     pub elapsed: Duration,
 }
 
-/// The index of the design chosen: the largest κ*, then among those within [`TIE_REL`] of it
+/// The index of the design chosen: the largest objective, then among those within [`TIE_REL`] of it
 /// the smallest y_Z, then the first. Without any certified Z(1), the lowest cost (the smallest
 /// ρ(M)).
 pub fn select(trials: &[Trial]) -> Option<usize> {
     let best = trials
         .iter()
-        .filter_map(|t| t.eval.figures().map(|f| f.margin))
+        .filter_map(|t| t.eval.figures().map(|f| f.objective))
         .fold(f64::NEG_INFINITY, f64::max);
     if best.is_finite() {
         let mut pick: Option<(usize, f64)> = None;
         for (i, t) in trials.iter().enumerate() {
             if let Some(f) = t.eval.figures() {
-                if f.margin >= best * (1.0 - TIE_REL) && pick.is_none_or(|(_, y)| f.y_z < y) {
+                if f.objective >= best * (1.0 - TIE_REL) && pick.is_none_or(|(_, y)| f.y_z < y) {
                     pick = Some((i, f.y_z));
                 }
             }
@@ -168,7 +178,7 @@ pub fn tune(
     let started = Instant::now();
     let space = SearchSpace::of(f)?;
     settings.validate(space.dim())?;
-    let before = evaluate(f, &f.tube_gain)?;
+    let before = evaluate(f, &f.tube_gain, settings.max_y_z)?;
     progress(&before);
     let x0 = space.point_of(&f.tube_gain);
     let plan = SearchPlan {
@@ -178,6 +188,7 @@ pub fn tune(
         starts: settings.starts,
         particles: settings.particles,
         deadline: settings.time_limit.map(|t| started + t),
+        max_y_z: settings.max_y_z,
     };
     let (found, stop) = search(f, &space, &x0, &plan, progress)?;
     let mut trials = vec![Trial {
@@ -187,8 +198,8 @@ pub fn tune(
     trials.extend(found);
     let chosen = select(&trials).unwrap_or(0);
     let best = &trials[chosen].eval;
-    let rounded = evaluate(f, &round_gain(&best.gain))?;
-    let after = if rounded.cost() <= best.cost() + ROUNDING_LOSS * best.margin() {
+    let rounded = evaluate(f, &round_gain(&best.gain), settings.max_y_z)?;
+    let after = if rounded.cost() <= best.cost() + ROUNDING_LOSS * best.objective() {
         rounded
     } else {
         best.clone()
