@@ -11,7 +11,8 @@ use tubesynth::tune::{evaluate, tune, Evaluation, Optimiser, TuneSettings};
 use tubesynth::vehicle::{VehicleFile, DEFAULT_VEHICLE, GRAVITY};
 
 /// (name, mass, yaw inertia, a, b, cornering stiffness).
-const CARS: [(&str, f64, f64, f64, f64, f64); 3] = [
+type Car = (&'static str, f64, f64, f64, f64, f64);
+const CARS: [Car; 3] = [
     ("paper", 2050.0, 3344.0, 1.43, 1.47, 65000.0),
     ("compact", 1350.0, 2100.0, 1.05, 1.55, 55000.0),
     ("suv", 2400.0, 4200.0, 1.40, 1.60, 90000.0),
@@ -19,9 +20,9 @@ const CARS: [(&str, f64, f64, f64, f64, f64); 3] = [
 const SPEEDS: [f64; 7] = [5.0, 10.0, 13.8889, 20.0, 25.0, 30.0, 35.0];
 const MUS: [f64; 5] = [0.2, 0.3, 0.5, 0.8, 1.0];
 
-fn point(car: usize, v: f64, mu: f64) -> VehicleFile {
+fn point(car: &Car, v: f64, mu: f64) -> VehicleFile {
     let mut f = VehicleFile::parse(DEFAULT_VEHICLE).expect("the built-in file parses");
-    let (name, m, iz, a, b, c) = CARS[car];
+    let &(name, m, iz, a, b, c) = car;
     f.name = format!("{name}_v{v:.1}_mu{mu}");
     f.vehicle.mass = m;
     f.vehicle.yaw_inertia = iz;
@@ -70,7 +71,7 @@ fn main() {
     }
     println!("{header}");
     println!("|{}", "---|".repeat(4 + 2 * optimisers.len()));
-    for car in 0..CARS.len() {
+    for car in &CARS {
         for &v in &SPEEDS {
             for &mu in &MUS {
                 let f = point(car, v, mu);
@@ -82,7 +83,7 @@ fn main() {
                     certified_after += 1;
                     continue;
                 }
-                let mut line = format!("| {} | {v:.1} | {mu} | {} |", CARS[car].0, cell(&before));
+                let mut line = format!("| {} | {v:.1} | {mu} | {} |", car.0, cell(&before));
                 let mut any = ok_before;
                 for &o in &optimisers {
                     let settings = TuneSettings {

@@ -86,6 +86,9 @@ fn nelder_mead_start(
     }
 }
 
+/// The trials of one start and why it stopped (None: a hard error, kept in the run).
+type StartOutcome = (Vec<Trial>, Option<StopReason>);
+
 /// `starts` searches: the file's point and uniform points of the box.
 pub(super) fn nelder_mead(
     ctx: &Context<'_>,
@@ -132,7 +135,7 @@ pub(super) fn nelder_mead_from(
             )
         })
         .collect();
-    let results: Vec<Result<(Vec<Trial>, Option<StopReason>), TuneError>> = jobs
+    let results: Vec<Result<StartOutcome, TuneError>> = jobs
         .into_par_iter()
         .map(|(x, seed, share)| {
             let run = ctx.run(share);

@@ -94,9 +94,9 @@ impl Evaluation {
         }
     }
 
-    /// A design that certifies at the file's W, within the y_Z cap if there is one: objective
-    /// > 1. (κ* = 1 exactly leaves zero-width sets; the tightening reports that as empty, so
-    /// equality does not count.)
+    /// A design that certifies at the file's W, within the y_Z cap if there is one: its
+    /// objective exceeds 1. (κ* = 1 exactly leaves zero-width sets; the tightening reports that
+    /// as empty, so equality does not count.)
     pub fn certifies(&self) -> bool {
         self.objective() > 1.0
     }
