@@ -27,8 +27,8 @@
 
 use super::certificate::check;
 use super::certified::{certified_tube, Tube};
-use super::small_gain::{Mode, SmallGain};
-use super::synthesis::{settings_of, synthesize};
+use super::small_gain::Mode;
+use super::synthesis::{design_with_small_gain, settings_of, synthesize};
 use super::tighten::{tube_needs, TubeNeeds};
 use super::TubeError;
 use crate::vehicle::{
@@ -161,13 +161,7 @@ pub fn closed_form_margin(
 /// κ*. A small-gain number ≥ 1 is the error [`TubeError::SmallGain`], as in `synthesize`.
 pub fn margin_analysis(f: &VehicleFile) -> Result<MarginAnalysis, TubeError> {
     let started = Instant::now();
-    let settings = settings_of(f);
-    settings.validate()?;
-    let design = TubeDesign::new(f)?;
-    let sg = SmallGain::new(&design, settings.mode)?;
-    if sg.margin >= 1.0 || sg.r_star.is_none() {
-        return Err(TubeError::SmallGain(sg.diagnosis()));
-    }
+    let (settings, design, sg) = design_with_small_gain(f)?;
     let tube = certified_tube(&design, &sg, &settings, started)?;
     check(&design, &tube)?;
     let slip_gain = design.model.params.p() + design.model.params.b;

@@ -48,9 +48,11 @@ pub fn settings_of(f: &VehicleFile) -> TubeSettings {
     }
 }
 
-/// Run the synthesis.
-pub fn synthesize(f: &VehicleFile) -> Result<Synthesis, TubeError> {
-    let started = Instant::now();
+/// The first steps every tube takes: validated settings, the design, and a small-gain number
+/// below 1 (otherwise the error [`TubeError::SmallGain`] with its diagnosis).
+pub(super) fn design_with_small_gain(
+    f: &VehicleFile,
+) -> Result<(TubeSettings, TubeDesign, SmallGain), TubeError> {
     let settings = settings_of(f);
     settings.validate()?;
     let design = TubeDesign::new(f)?;
@@ -58,6 +60,13 @@ pub fn synthesize(f: &VehicleFile) -> Result<Synthesis, TubeError> {
     if small_gain.margin >= 1.0 || small_gain.r_star.is_none() {
         return Err(TubeError::SmallGain(small_gain.diagnosis()));
     }
+    Ok((settings, design, small_gain))
+}
+
+/// Run the synthesis.
+pub fn synthesize(f: &VehicleFile) -> Result<Synthesis, TubeError> {
+    let started = Instant::now();
+    let (settings, design, small_gain) = design_with_small_gain(f)?;
     let iteration = algorithm1(
         &design,
         settings.mode,
