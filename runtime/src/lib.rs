@@ -14,12 +14,14 @@
 
 mod ancillary;
 pub mod certificate;
+pub mod family;
 pub mod model;
 pub mod mpc;
 pub mod schema;
 mod tube_set;
 
 pub use ancillary::AncillaryInput;
+pub use family::{MemberId, TubeFamily};
 pub use mpc::{Mpc, MpcError, MpcSettings, Obstacle, Plan, PlanStatus, QpSolver, SqpMode};
 pub use schema::{FileFormat, PolytopeFile, SchemaError, SchemaFile, TubeFile};
 pub use tube_set::TubeSet;

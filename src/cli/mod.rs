@@ -5,6 +5,7 @@
 //! leaves a partial file.
 
 mod error;
+mod family;
 mod model;
 mod mrpi;
 mod plot;
@@ -44,6 +45,8 @@ pub enum Command {
     Verify(synth::VerifyArgs),
     /// The tube-gain weights with the largest disturbance margin κ*, certified and verified.
     Tune(tune::TuneArgs),
+    /// A family of certified tubes over a (v̄, μ) grid, for scheduling at run time.
+    Family(family::FamilyArgs),
     /// Closed-loop runs of a scenario: Pacejka (or model) plant, robust and nominal MPC.
     Simulate(simulate::SimulateArgs),
 }
@@ -59,6 +62,7 @@ pub fn run(cli: Cli, out: &mut dyn std::io::Write) -> Result<(), CliError> {
         Some(Command::Mrpi(args)) => mrpi::run(args, out),
         Some(Command::Plot(args)) => plot::run(args, out),
         Some(Command::Tune(args)) => tune::run(args, out).map(|_| ()),
+        Some(Command::Family(args)) => family::run(args, out).map(|_| ()),
         Some(Command::Simulate(args)) => simulate::run(args, out).map(|_| ()),
     }
 }

@@ -1,8 +1,8 @@
 //! `tubesynth synth [VEHICLE.ron] [-o OUT.tube.ron]` and `tubesynth verify SETFILE`.
 
 use super::CliError;
-use crate::io::{to_tube_file, verify, write_atomic};
-use crate::tube::{disturbance_margin, synthesize, IterationStatus, Synthesis, TubeError};
+use crate::io::{certified_set_file, verify, write_atomic};
+use crate::tube::{IterationStatus, Synthesis};
 use crate::vehicle::{Bounding, VehicleFile, DEFAULT_VEHICLE, INPUT_NAMES, STATE_NAMES};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -146,23 +146,10 @@ pub fn certified_set(
     label: &str,
     progress: &mut dyn FnMut(String),
 ) -> Result<(Synthesis, f64, TubeFile), CliError> {
-    let fail = |e: TubeError| CliError::Vehicle {
+    certified_set_file(f, progress).map_err(|e| CliError::Vehicle {
         path: label.to_string(),
         message: e.to_string(),
-    };
-    let s = synthesize(f).map_err(fail)?;
-    progress("disturbance margin: bisection on κ·W".into());
-    let margin = disturbance_margin(f, &mut |step| {
-        progress(format!("disturbance margin: trial {step}"))
     })
-    .map_err(fail)?;
-    let tf = to_tube_file(&s, f, margin);
-    // the file is used only after an independent re-check of what it contains
-    verify(&tf).map_err(|e| CliError::Vehicle {
-        path: label.to_string(),
-        message: format!("the set file failed its own verification: {e}"),
-    })?;
-    Ok((s, margin, tf))
 }
 
 /// Run `synth`; returns the RON path written.

@@ -1,10 +1,12 @@
 //! Reading and writing polytope and tube set files (schemas in `tubesynth_runtime::schema`).
 
 mod atomic;
+mod certified_set;
 mod polytope_io;
 mod tube_io;
 
 pub use atomic::write_atomic;
+pub use certified_set::certified_set_file;
 pub use polytope_io::{read_set, set_to_file, write_set, SetFile};
 pub use tube_io::{
     constraint_rows, gain_weights, input_rows, to_tube_file, verify, Verification, MATRIX_AGREEMENT,

@@ -130,6 +130,30 @@ pub struct ScatterPanel {
     pub series: Vec<ScatterSeries>,
 }
 
+/// Values on a grid of cells (columns x, rows y, both categorical), coloured by value; cells
+/// without a value are grey and carry a one-letter code, explained in the legend.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeatPanel {
+    /// Caption.
+    pub title: String,
+    /// x-axis label.
+    pub x_label: String,
+    /// y-axis label.
+    pub y_label: String,
+    /// Column values (e.g. v̄), in order.
+    pub xs: Vec<f64>,
+    /// Row values (e.g. μ), in order.
+    pub ys: Vec<f64>,
+    /// Cell values, column-major: cell (i, j) at `i * ys.len() + j`.
+    pub values: Vec<Option<f64>>,
+    /// Codes of the cells without a value, same layout.
+    pub codes: Vec<Option<char>>,
+    /// Legend lines (one per code).
+    pub legend: Vec<String>,
+    /// Decimals of the cell labels.
+    pub digits: usize,
+}
+
 /// One panel of a figure.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Panel {
@@ -141,6 +165,8 @@ pub enum Panel {
     Lines(LinePanel),
     /// Points.
     Scatter(ScatterPanel),
+    /// A grid of cells.
+    Heat(HeatPanel),
 }
 
 /// Panels on a grid under one title.

@@ -7,7 +7,9 @@
 //! `<text>` elements and the viewer supplies the font, so no system fonts are needed.
 
 mod error;
+pub mod family_figure;
 mod figure;
+mod heat;
 mod render;
 mod scatter;
 pub mod tube_figure;
@@ -15,7 +17,7 @@ pub mod tuning_figure;
 
 pub use error::PlotError;
 pub use figure::{
-    Bar, BarPanel, Figure, LinePanel, Marker, Panel, Role, ScatterPanel, ScatterSeries, SetPanel,
-    Shape, ShapeKind,
+    Bar, BarPanel, Figure, HeatPanel, LinePanel, Marker, Panel, Role, ScatterPanel, ScatterSeries,
+    SetPanel, Shape, ShapeKind,
 };
 pub use render::render_svg;

@@ -6,7 +6,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-const FONT: &str = "sans-serif";
+pub(super) const FONT: &str = "sans-serif";
 /// Height of the figure title band, px.
 const TITLE_BAND: u32 = 40;
 
@@ -90,6 +90,7 @@ pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
                 Panel::Bars(p) => bars(area, p)?,
                 Panel::Lines(p) => lines(area, p)?,
                 Panel::Scatter(p) => super::scatter::scatter(area, p)?,
+                Panel::Heat(p) => super::heat::heat(area, p)?,
             }
         }
         root.present().map_err(backend)?;

@@ -1,6 +1,7 @@
 //! File schemas and their validation.
 
 mod error;
+mod family_file;
 mod format;
 mod header;
 mod polytope_file;
@@ -8,6 +9,9 @@ mod tube_file;
 mod vehicle_file;
 
 pub use error::SchemaError;
+pub use family_file::{
+    FamilyFile, FamilyGrid, FamilyMember, MemberStatus, FAMILY_FORMAT, FAMILY_VERSION,
+};
 pub use format::FileFormat;
 pub use header::{check_header, SchemaFile};
 pub use polytope_file::{HFile, PolytopeFile, ZFile, POLYTOPE_FORMAT, POLYTOPE_VERSION};
