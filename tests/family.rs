@@ -192,3 +192,61 @@ fn bad_grids_are_refused() {
         "{err}"
     );
 }
+
+#[test]
+fn the_scheduler_re_anchors_on_a_switch() {
+    use tubesynth_runtime::{MpcSettings, Schedule, Scheduler};
+    let dir = temp_dir("family-scheduler");
+    let (code, out, err) = small_family(&dir);
+    assert_eq!(code, Some(0), "{out}\n{err}");
+    let fam = TubeFamily::load(&dir.join("fam/gao2014.family.json")).unwrap();
+    let id = |v: f64, mu: f64| {
+        (0..fam.members().len())
+            .find(|&i| fam.cell(i) == (v, mu))
+            .unwrap()
+    };
+    let (m25, m275) = (id(25.0, 0.8), id(27.5, 0.8));
+    let mut s = Scheduler::new(fam, MpcSettings::default()).unwrap();
+    let u = [0.0; 3];
+    // the first choice anchors ξ̄ to ξ
+    let xi = [0.0, 25.0, 0.0, 0.0, 0.3, 0.0];
+    let mut xi_bar = [0.1, 24.9, 0.0, 0.0, 0.0, 0.0];
+    let p = s.step(&xi, &mut xi_bar, 0.8, &u, &[], &[]).unwrap();
+    assert_eq!(
+        p.schedule,
+        Schedule::Switched {
+            from: None,
+            to: m25
+        }
+    );
+    assert_eq!(xi_bar, xi);
+    assert_eq!(p.plan.as_ref().unwrap().states[0], xi);
+    // kept: ξ̄ is the caller's, untouched
+    let xi = [0.0, 26.5, 0.0, 0.0, 0.3, 0.0];
+    let mut xi_bar = [0.02, 26.45, 0.0, 0.0, 0.28, 0.0];
+    let kept = xi_bar;
+    let p = s.step(&xi, &mut xi_bar, 0.8, &u, &[], &[]).unwrap();
+    assert_eq!(p.schedule, Schedule::Kept(m25));
+    assert_eq!(xi_bar, kept);
+    assert_eq!(s.switches(), 0);
+    // vx_p leaves 25's range: a switch, re-anchored, planned from ξ by 27.5's controller
+    let xi = [0.0, 26.9, 0.0, 0.0, 0.3, 0.0];
+    let p = s.step(&xi, &mut xi_bar, 0.8, &u, &[], &[]).unwrap();
+    assert_eq!(
+        p.schedule,
+        Schedule::Switched {
+            from: Some(m25),
+            to: m275
+        }
+    );
+    assert_eq!(xi_bar, xi);
+    let plan = p.plan.unwrap();
+    assert_eq!(plan.states[0], xi);
+    assert_eq!(s.switches(), 1);
+    assert_eq!(s.current(), Some(m275));
+    assert_eq!(s.active_set().unwrap().v_nominal(), 27.5);
+    // nothing applies below every member's μ
+    let p = s.step(&xi, &mut xi_bar, 0.1, &u, &[], &[]).unwrap();
+    assert_eq!(p.schedule, Schedule::NoMember);
+    assert!(p.plan.is_none() && s.current().is_none());
+}

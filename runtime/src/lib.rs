@@ -21,7 +21,7 @@ pub mod schema;
 mod tube_set;
 
 pub use ancillary::AncillaryInput;
-pub use family::{MemberId, TubeFamily};
+pub use family::{MemberId, Schedule, ScheduledPlan, Scheduler, TubeFamily};
 pub use mpc::{Mpc, MpcError, MpcSettings, Obstacle, Plan, PlanStatus, QpSolver, SqpMode};
 pub use schema::{FileFormat, PolytopeFile, SchemaError, SchemaFile, TubeFile};
 pub use tube_set::TubeSet;

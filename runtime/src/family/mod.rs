@@ -25,6 +25,10 @@
 //! are covered only as far as the member's W covers them (the paper's W is said to cover
 //! |Δμ| ≤ 0.2). Nothing more is claimed. μ̂ below every member's μ selects nothing.
 
+mod scheduler;
+
+pub use scheduler::{Schedule, ScheduledPlan, Scheduler};
+
 use crate::schema::{FamilyFile, MemberStatus, SchemaError, SchemaFile};
 use crate::TubeSet;
 use std::path::Path;

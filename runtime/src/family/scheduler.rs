@@ -1,0 +1,127 @@
+//! The scheduler: one prebuilt [`Mpc`] per family member, the selection rule applied at every
+//! re-plan, and the re-anchoring ξ̄ := ξ on a switch (docs/families.md).
+//!
+//! **What a switch guarantees, in SPEC §14's terms.** Between switches, member k's certificate
+//! holds under its own assumptions: ξ̄ ∈ Ξ̄_k and ū ∈ Ū_k (its MPC keeps them), w ∈ W_k, vx_p
+//! within the range its J̄ was bounded over, and the true μ within what W_k covers of μ̂. Then
+//! e = ξ − ξ̄ stays in Z_k. A switch to member j at time t is a re-anchoring: ξ̄(t) := ξ(t), so
+//! e(t) = 0 ∈ Z_j, and the guarantee restarts for j — provided ξ(t) ∈ Ξ̄_j, which the selection
+//! rule checks before it enters j. Nothing carries over from k: the tube of k says nothing after
+//! the switch, and a μ̂ that is wrong by more than W_j covers voids j's guarantee.
+
+use super::{MemberId, TubeFamily};
+use crate::mpc::{Mpc, MpcError, MpcSettings, Obstacle, Plan};
+use crate::TubeSet;
+
+/// What the scheduler did at a step.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Schedule {
+    /// The current member still applies.
+    Kept(MemberId),
+    /// A switch (or the first choice, `from: None`): ξ̄ was re-anchored to ξ.
+    Switched {
+        /// The member before, if any.
+        from: Option<MemberId>,
+        /// The member now.
+        to: MemberId,
+    },
+    /// No member applies to (ξ, μ̂): no plan; the caller must fall back.
+    NoMember,
+}
+
+/// One scheduled step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScheduledPlan {
+    /// What the scheduler did.
+    pub schedule: Schedule,
+    /// The active member's plan (none with [`Schedule::NoMember`]).
+    pub plan: Option<Plan>,
+}
+
+/// Members, their controllers and the current choice.
+pub struct Scheduler {
+    family: TubeFamily,
+    controllers: Vec<Mpc>,
+    current: Option<MemberId>,
+    switches: usize,
+}
+
+impl Scheduler {
+    /// One controller per member, all with `settings`, built now so that a switch allocates
+    /// nothing.
+    pub fn new(family: TubeFamily, settings: MpcSettings) -> Result<Self, MpcError> {
+        let controllers = family
+            .members()
+            .iter()
+            .map(|set| Mpc::new(set.clone(), settings.clone()))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Self {
+            family,
+            controllers,
+            current: None,
+            switches: 0,
+        })
+    }
+
+    /// The family.
+    pub fn family(&self) -> &TubeFamily {
+        &self.family
+    }
+
+    /// The active member.
+    pub fn current(&self) -> Option<MemberId> {
+        self.current
+    }
+
+    /// The active member's set (its K for u = ū + K(ξ − ξ̄), its Z for containment).
+    pub fn active_set(&self) -> Option<&TubeSet> {
+        self.current.map(|c| &self.family.members()[c])
+    }
+
+    /// Switches so far (the first choice not counted).
+    pub fn switches(&self) -> usize {
+        self.switches
+    }
+
+    /// Choose the member for (ξ, μ̂), re-anchor `xi_bar` to `xi` on a switch, and plan from
+    /// `xi_bar` with the chosen member's controller.
+    pub fn step(
+        &mut self,
+        xi: &[f64; 6],
+        xi_bar: &mut [f64; 6],
+        mu_hat: f64,
+        u_prev: &[f64; 3],
+        obstacles: &[Obstacle],
+        preview: &[f64],
+    ) -> Result<ScheduledPlan, MpcError> {
+        if !xi.iter().chain(xi_bar.iter()).all(|x| x.is_finite()) || !mu_hat.is_finite() {
+            return Err(MpcError::Input(
+                "state, nominal state and μ̂ must be finite".into(),
+            ));
+        }
+        let Some(to) = self.family.select(xi, mu_hat, self.current) else {
+            self.current = None;
+            return Ok(ScheduledPlan {
+                schedule: Schedule::NoMember,
+                plan: None,
+            });
+        };
+        let schedule = if self.current == Some(to) {
+            Schedule::Kept(to)
+        } else {
+            let from = self.current;
+            if from.is_some() {
+                self.switches += 1;
+            }
+            *xi_bar = *xi;
+            self.controllers[to].reset();
+            self.current = Some(to);
+            Schedule::Switched { from, to }
+        };
+        let plan = self.controllers[to].step(xi_bar, u_prev, obstacles, preview)?;
+        Ok(ScheduledPlan {
+            schedule,
+            plan: Some(plan),
+        })
+    }
+}
