@@ -35,6 +35,13 @@ fn small_family(dir: &Path) -> (Option<i32>, String, String) {
     )
 }
 
+/// The member of cell (v̄, μ).
+fn member_id(fam: &TubeFamily, v: f64, mu: f64) -> usize {
+    (0..fam.members().len())
+        .find(|&i| fam.cell(i) == (v, mu))
+        .unwrap_or_else(|| panic!("no member ({v}, {mu})"))
+}
+
 #[test]
 fn a_small_family_builds_verifies_and_lists_its_failures() {
     let dir = temp_dir("family-small");
@@ -93,11 +100,7 @@ fn selection_follows_the_rule() {
     let (code, out, err) = small_family(&dir);
     assert_eq!(code, Some(0), "{out}\n{err}");
     let fam = TubeFamily::load(&dir.join("fam/gao2014.family.json")).unwrap();
-    let id = |v: f64, mu: f64| {
-        (0..fam.members().len())
-            .find(|&i| fam.cell(i) == (v, mu))
-            .unwrap_or_else(|| panic!("no member ({v}, {mu})"))
-    };
+    let id = |v: f64, mu: f64| member_id(&fam, v, mu);
     let at = |vx: f64| [0.0, vx, 0.0, 0.0, 0.0, 0.0];
     assert_eq!(fam.members().len(), 4);
     // the conservative μ: the largest member μ not above μ̂
@@ -200,11 +203,7 @@ fn the_scheduler_re_anchors_on_a_switch() {
     let (code, out, err) = small_family(&dir);
     assert_eq!(code, Some(0), "{out}\n{err}");
     let fam = TubeFamily::load(&dir.join("fam/gao2014.family.json")).unwrap();
-    let id = |v: f64, mu: f64| {
-        (0..fam.members().len())
-            .find(|&i| fam.cell(i) == (v, mu))
-            .unwrap()
-    };
+    let id = |v: f64, mu: f64| member_id(&fam, v, mu);
     let (m25, m275) = (id(25.0, 0.8), id(27.5, 0.8));
     let mut s = Scheduler::new(fam, MpcSettings::default()).unwrap();
     let u = [0.0; 3];
