@@ -249,3 +249,59 @@ fn the_scheduler_re_anchors_on_a_switch() {
     assert_eq!(p.schedule, Schedule::NoMember);
     assert!(p.plan.is_none() && s.current().is_none());
 }
+
+#[test]
+fn tuning_the_members_certifies_cells_the_template_weights_cannot() {
+    // at μ 0.3 and 27.5 m/s the template's weights leave an empty yaw-rate set; tuned from
+    // the certified 25 m/s neighbour's weights, the cell certifies
+    let dir = temp_dir("family-tune");
+    let (code, out, err) = tubesynth_in(
+        &dir,
+        &[
+            "family",
+            &repo("examples/vehicles/gao2014.ron"),
+            "--speeds",
+            "25:27.5:2.5",
+            "--mu",
+            "0.3",
+            "--tune",
+            "--tune-budget",
+            "150",
+            "-o",
+            "fam",
+        ],
+    );
+    assert_eq!(code, Some(0), "{out}\n{err}");
+    assert!(out.contains("2 of 2 members certified, 0 failed"), "{out}");
+    let fam = TubeFamily::load(&dir.join("fam/gao2014.family.ron")).unwrap();
+    let tuned = &fam.members()[member_id(&fam, 27.5, 0.3)];
+    assert_ne!(
+        tuned.file().vehicle.tube_gain,
+        tubesynth::vehicle::VehicleFile::parse(tubesynth::vehicle::DEFAULT_VEHICLE)
+            .unwrap()
+            .tube_gain
+    );
+}
+
+#[test]
+fn an_edited_family_file_is_refused_naming_the_field() {
+    let dir = temp_dir("family-edit");
+    let (code, out, err) = small_family(&dir);
+    assert_eq!(code, Some(0), "{out}\n{err}");
+    let p = dir.join("fam/gao2014.family.json");
+    let text = std::fs::read_to_string(&p).unwrap();
+    for (edit, needle) in [
+        (r#""v_nominal": 27.5"#, "the grid's cell is"),
+        (r#""format": "tubesynth-family""#, "format"),
+    ] {
+        let bad = match needle {
+            "format" => text.replacen(edit, r#""format": "tubesynth-tube""#, 1),
+            _ => text.replacen(edit, r#""v_nominal": 26.0"#, 1),
+        };
+        assert_ne!(bad, text, "{edit}");
+        let q = dir.join("fam/edited.family.json");
+        std::fs::write(&q, bad).unwrap();
+        let e = TubeFamily::load(&q).unwrap_err().to_string();
+        assert!(e.contains(needle), "{edit}: {e}");
+    }
+}
