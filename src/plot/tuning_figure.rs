@@ -46,23 +46,19 @@ pub fn pareto_figure(r: &TuneResult, vehicle: &str) -> Option<Figure> {
             role: Role::Tightened,
         },
     ];
-    if let Some(p) = point(&r.before).filter(|_| r.before.certifies()) {
-        series.push(ScatterSeries {
-            label: format!("file's weights (κ* {:.2})", r.before.margin()),
-            points: vec![p],
-            marker: Marker::Cross,
-            joined: false,
-            role: Role::Iterate,
-        });
-    }
-    if let Some(p) = point(&r.after).filter(|_| r.after.certifies()) {
-        series.push(ScatterSeries {
-            label: format!("chosen (κ* {:.2})", r.after.margin()),
-            points: vec![p],
-            marker: Marker::Circle,
-            joined: false,
-            role: Role::Tube,
-        });
+    for (e, name, marker, role) in [
+        (&r.before, "file's weights", Marker::Cross, Role::Iterate),
+        (&r.after, "chosen", Marker::Circle, Role::Tube),
+    ] {
+        if let Some(p) = point(e).filter(|_| e.certifies()) {
+            series.push(ScatterSeries {
+                label: format!("{name} (κ* {:.2})", e.margin()),
+                points: vec![p],
+                marker,
+                joined: false,
+                role,
+            });
+        }
     }
     Some(Figure {
         title: format!("{vehicle}: tube-gain designs that certify"),

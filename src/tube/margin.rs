@@ -28,7 +28,8 @@
 use super::certificate::check;
 use super::certified::{certified_tube, Tube};
 use super::small_gain::Mode;
-use super::synthesis::{design_with_small_gain, settings_of, synthesize};
+use super::small_gain::SmallGain;
+use super::synthesis::{design_and_small_gain, diverges, settings_of, synthesize};
 use super::tighten::{tube_needs, TubeNeeds};
 use super::TubeError;
 use crate::vehicle::{
@@ -156,12 +157,23 @@ pub fn closed_form_margin(
     }
 }
 
-/// The margin analysis of a componentwise-mode file, without Algorithm 1's explicit record
-/// (which certifies nothing): design → small gain → certified closing → certificate → needs →
-/// κ*. A small-gain number ≥ 1 is the error [`TubeError::SmallGain`], as in `synthesize`.
+/// The margin analysis of a file, without Algorithm 1's explicit record (which certifies
+/// nothing): design → small gain → certified closing → certificate → needs → κ*. A small-gain
+/// number ≥ 1 is the error [`TubeError::SmallGain`], as in `synthesize`.
 pub fn margin_analysis(f: &VehicleFile) -> Result<MarginAnalysis, TubeError> {
+    margin_or_divergence(f)?.map_err(|sg| TubeError::SmallGain(sg.diagnosis()))
+}
+
+/// [`margin_analysis`], with a diverging small-gain analysis returned as a value (the tuner
+/// ranks such designs by ρ(M), and must not compute it twice).
+pub fn margin_or_divergence(
+    f: &VehicleFile,
+) -> Result<Result<MarginAnalysis, Box<SmallGain>>, TubeError> {
     let started = Instant::now();
-    let (settings, design, sg) = design_with_small_gain(f)?;
+    let (settings, design, sg) = design_and_small_gain(f)?;
+    if diverges(&sg) {
+        return Ok(Err(Box::new(sg)));
+    }
     let tube = certified_tube(&design, &sg, &settings, started)?;
     check(&design, &tube)?;
     let slip_gain = design.model.params.p() + design.model.params.b;
@@ -178,27 +190,23 @@ pub fn margin_analysis(f: &VehicleFile) -> Result<MarginAnalysis, TubeError> {
             }
         }
     };
-    Ok(MarginAnalysis {
+    Ok(Ok(MarginAnalysis {
         design,
         small_gain: sg.margin,
         tube,
         needs,
         margin,
-    })
+    }))
 }
 
-fn scaled(f: &VehicleFile, kappa: f64) -> VehicleFile {
+/// The file with its W scaled by κ (for checks of the closed form, and the CLI's what-ifs).
+pub fn scaled_disturbance(f: &VehicleFile, kappa: f64) -> VehicleFile {
     let mut g = f.clone();
     g.disturbance = match &f.disturbance {
         Disturbance::PerStep(w) => Disturbance::PerStep(w.iter().map(|x| x * kappa).collect()),
         Disturbance::Rate(w) => Disturbance::Rate(w.iter().map(|x| x * kappa).collect()),
     };
     g
-}
-
-/// The file with its W scaled by κ (for checks of the closed form, and the CLI's what-ifs).
-pub fn scaled_disturbance(f: &VehicleFile, kappa: f64) -> VehicleFile {
-    scaled(f, kappa)
 }
 
 /// κ* by bisection on full syntheses: double κ until a synthesis fails (or halve it until one
@@ -208,7 +216,7 @@ pub fn bisection_margin(
     f: &VehicleFile,
     progress: &mut dyn FnMut(usize),
 ) -> Result<f64, TubeError> {
-    let ok = |k: f64| match synthesize(&scaled(f, k)) {
+    let ok = |k: f64| match synthesize(&scaled_disturbance(f, k)) {
         Ok(_) => Ok(true),
         Err(TubeError::Input(m)) => Err(TubeError::Input(m)),
         Err(_) => Ok(false),

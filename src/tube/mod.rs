@@ -30,8 +30,9 @@ pub use certified::{
 };
 pub use error::TubeError;
 pub use margin::{
-    bisection_margin, closed_form_margin, disturbance_margin, margin_analysis, scaled_disturbance,
-    ClosedMargin, MarginAnalysis, MarginLimit, MARGIN_REL_TOL,
+    bisection_margin, closed_form_margin, disturbance_margin, margin_analysis,
+    margin_or_divergence, scaled_disturbance, ClosedMargin, MarginAnalysis, MarginLimit,
+    MARGIN_REL_TOL,
 };
 pub use mrpi::{
     mrpi, mrpi_polytope, sum_vertex_bound, Mrpi, MrpiOutcome, MrpiPolytopeOutcome, MrpiSettings,

@@ -48,16 +48,30 @@ pub fn settings_of(f: &VehicleFile) -> TubeSettings {
     }
 }
 
-/// The first steps every tube takes: validated settings, the design, and a small-gain number
-/// below 1 (otherwise the error [`TubeError::SmallGain`] with its diagnosis).
-pub(super) fn design_with_small_gain(
+/// The first steps every tube takes: validated settings, the design and its small-gain
+/// analysis, whatever its number.
+pub(super) fn design_and_small_gain(
     f: &VehicleFile,
 ) -> Result<(TubeSettings, TubeDesign, SmallGain), TubeError> {
     let settings = settings_of(f);
     settings.validate()?;
     let design = TubeDesign::new(f)?;
     let small_gain = SmallGain::new(&design, settings.mode)?;
-    if small_gain.margin >= 1.0 || small_gain.r_star.is_none() {
+    Ok((settings, design, small_gain))
+}
+
+/// A small-gain number ≥ 1 (or no fixed point): Algorithm 1 diverges, no tube at any scale.
+pub(super) fn diverges(sg: &SmallGain) -> bool {
+    sg.margin >= 1.0 || sg.r_star.is_none()
+}
+
+/// [`design_and_small_gain`], with divergence as the error [`TubeError::SmallGain`] carrying
+/// its diagnosis.
+pub(super) fn design_with_small_gain(
+    f: &VehicleFile,
+) -> Result<(TubeSettings, TubeDesign, SmallGain), TubeError> {
+    let (settings, design, small_gain) = design_and_small_gain(f)?;
+    if diverges(&small_gain) {
         return Err(TubeError::SmallGain(small_gain.diagnosis()));
     }
     Ok((settings, design, small_gain))

@@ -1,5 +1,5 @@
 //! The tuner's objective: the disturbance margin κ* of one weight design, through the real
-//! certified path ([`crate::tube::margin_analysis`]: LQR, small gain, certified closing,
+//! certified path ([`crate::tube::margin_or_divergence`]: LQR, small gain, certified closing,
 //! certificate check, the tube's needs, κ* in closed form).
 //!
 //! The ranking is total and continuous across feasibility:
@@ -11,7 +11,7 @@
 //!
 //! As a number to minimise: −κ* in case 1, [`LIMIT_COST`] in case 2, ρ(M) ≥ 1 in case 3.
 
-use crate::tube::{margin_analysis, TubeError};
+use crate::tube::{margin_or_divergence, TubeError};
 use crate::vehicle::{TubeGain, VehicleFile};
 
 /// The cost of a design whose closing hit a limit: above every certified design (−κ* ≤ 0) and
@@ -128,8 +128,8 @@ pub fn evaluate(
 ) -> Result<Evaluation, TubeError> {
     let mut g = f.clone();
     g.tube_gain = gain.clone();
-    let outcome = match margin_analysis(&g) {
-        Ok(m) => {
+    let outcome = match margin_or_divergence(&g) {
+        Ok(Ok(m)) => {
             let u = [f.inputs.beta_xf, f.inputs.beta_yf, f.inputs.beta_r];
             let input_share = std::array::from_fn(|j| {
                 let range = u[j].1 - u[j].0;
@@ -155,13 +155,8 @@ pub fn evaluate(
                 binding,
             })
         }
-        Err(TubeError::SmallGain(_)) => {
-            let d = crate::vehicle::TubeDesign::new(&g)?;
-            let sg = crate::tube::SmallGain::new(&d, crate::tube::settings_of(&g).mode)?;
-            Outcome::SmallGain(sg.margin)
-        }
+        Ok(Err(sg)) => Outcome::SmallGain(sg.margin),
         Err(e @ (TubeError::Input(_) | TubeError::Polytope(_))) => return Err(e),
-        Err(TubeError::Vehicle(e)) => Outcome::Failed(e.to_string()),
         Err(e) => Outcome::Failed(e.to_string()),
     };
     Ok(Evaluation {
