@@ -112,16 +112,16 @@ fn selection_follows_the_rule() {
     assert_eq!(fam.select(&at(25.0), 0.29, None), None);
     // μ̂ 0.5 at 27.5 m/s: the μ 0.3 member there has no tube, and 25's is out of range
     assert_eq!(fam.select(&at(27.5), 0.5, None), None);
-    // nearest v̄ on entry; hysteresis: the current member is kept while vx_p is in its range
-    assert_eq!(fam.select(&at(26.5), 0.8, None), Some(id(27.5, 0.8)));
-    assert_eq!(
-        fam.select(&at(26.5), 0.8, Some(id(25.0, 0.8))),
-        Some(id(25.0, 0.8))
-    );
-    assert_eq!(
-        fam.select(&at(26.9), 0.8, Some(id(25.0, 0.8))),
-        Some(id(27.5, 0.8))
-    );
+    // nearest v̄ on entry; hysteresis: the current member is kept until another is nearer by
+    // more than SWITCH_HYSTERESIS (0.25 m/s), so between 26.125 and 26.375 neither switches
+    assert_eq!(fam.select(&at(26.3), 0.8, None), Some(id(27.5, 0.8)));
+    let (v25, v27) = (Some(id(25.0, 0.8)), Some(id(27.5, 0.8)));
+    assert_eq!(fam.select(&at(26.3), 0.8, v25), v25);
+    assert_eq!(fam.select(&at(26.4), 0.8, v25), v27);
+    assert_eq!(fam.select(&at(26.2), 0.8, v27), v27);
+    assert_eq!(fam.select(&at(26.1), 0.8, v27), v25);
+    // out of the current member's range: it is left even when no other is nearer by the margin
+    assert_eq!(fam.select(&at(26.9), 0.8, v25), v27);
     // a μ̂ drop moves to the lower-μ member even while the current one is valid
     assert_eq!(
         fam.select(&at(25.0), 0.5, Some(id(25.0, 0.8))),
@@ -206,6 +206,8 @@ fn the_scheduler_re_anchors_on_a_switch() {
     let id = |v: f64, mu: f64| member_id(&fam, v, mu);
     let (m25, m275) = (id(25.0, 0.8), id(27.5, 0.8));
     let mut s = Scheduler::new(fam, MpcSettings::default()).unwrap();
+    // every member's QP workspace exists before the first step
+    assert!(s.controllers().iter().all(|c| c.is_prepared()));
     let u = [0.0; 3];
     // the first choice anchors ξ̄ to ξ
     let xi = [0.0, 25.0, 0.0, 0.0, 0.3, 0.0];
@@ -220,16 +222,17 @@ fn the_scheduler_re_anchors_on_a_switch() {
     );
     assert_eq!(xi_bar, xi);
     assert_eq!(p.plan.as_ref().unwrap().states[0], xi);
-    // kept: ξ̄ is the caller's, untouched
-    let xi = [0.0, 26.5, 0.0, 0.0, 0.3, 0.0];
-    let mut xi_bar = [0.02, 26.45, 0.0, 0.0, 0.28, 0.0];
+    // kept (27.5 is not nearer by the hysteresis): ξ̄ is the caller's, untouched
+    let xi = [0.0, 26.3, 0.0, 0.0, 0.3, 0.0];
+    let mut xi_bar = [0.02, 26.25, 0.0, 0.0, 0.28, 0.0];
     let kept = xi_bar;
     let p = s.step(&xi, &mut xi_bar, 0.8, &u, &[], &[]).unwrap();
     assert_eq!(p.schedule, Schedule::Kept(m25));
     assert_eq!(xi_bar, kept);
     assert_eq!(s.switches(), 0);
-    // vx_p leaves 25's range: a switch, re-anchored, planned from ξ by 27.5's controller
-    let xi = [0.0, 26.9, 0.0, 0.0, 0.3, 0.0];
+    // 27.5 is nearer by more than the hysteresis: a switch, re-anchored, planned from ξ by
+    // 27.5's controller
+    let xi = [0.0, 26.5, 0.0, 0.0, 0.3, 0.0];
     let p = s.step(&xi, &mut xi_bar, 0.8, &u, &[], &[]).unwrap();
     assert_eq!(
         p.schedule,
@@ -244,6 +247,17 @@ fn the_scheduler_re_anchors_on_a_switch() {
     assert_eq!(s.switches(), 1);
     assert_eq!(s.current(), Some(m275));
     assert_eq!(s.active_set().unwrap().v_nominal(), 27.5);
+    // a driver's reference speed reaches every member's controller
+    let last_vx = |s: &mut Scheduler, v: f64| {
+        s.set_reference(Some([0.0, v, 0.0, 0.0, 0.0, 0.0])).unwrap();
+        let mut xi_bar = xi;
+        let p = s.step(&xi, &mut xi_bar, 0.8, &u, &[], &[]).unwrap();
+        assert_eq!(p.schedule, Schedule::Kept(m275));
+        p.plan.unwrap().states.last().unwrap()[1]
+    };
+    let (slower, faster) = (last_vx(&mut s, 26.0), last_vx(&mut s, 29.0));
+    assert!(faster > slower + 0.1, "{slower} {faster}");
+    assert!(s.set_reference(Some([f64::NAN; 6])).is_err());
     // nothing applies below every member's μ
     let p = s.step(&xi, &mut xi_bar, 0.1, &u, &[], &[]).unwrap();
     assert_eq!(p.schedule, Schedule::NoMember);

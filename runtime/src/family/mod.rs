@@ -7,15 +7,25 @@
 //! 1. its μ_k is the largest μ of the grid not above μ̂ (see below), and
 //! 2. for a member to be entered: ξ lies in its tightened envelope Ξ̄_k, with the vx_p rows
 //!    pulled in by [`ENTRY_MARGIN`]; for the current member to be kept: vx_p is still within
-//!    its envelope's range [v̄ − Δ, v̄ + Δ].
+//!    its envelope's range [v̄ − Δ, v̄ + Δ], and no member that can be entered has its v̄
+//!    nearer vx_p by more than [`SWITCH_HYSTERESIS`].
 //!
 //! Entry is what a switch needs: the switch re-anchors ξ̄ := ξ, so the new member's guarantee
 //! restarts exactly when its nominal plan starts in Ξ̄_k. Keeping is weaker on purpose, because
 //! while a member is active the true state is ξ̄ ⊕ Z around a nominal ξ̄ ∈ Ξ̄, which may lie
 //! outside Ξ̄ but inside Ξ; what the member's model needs is vx_p inside the range its J̄ was
-//! bounded over. The two together are the hysteresis: a state on the border of two members does
-//! not switch back and forth. Among several members to enter, the one whose v̄ is nearest vx_p
-//! wins.
+//! bounded over. Among several members to enter, the one whose v̄ is nearest vx_p wins.
+//!
+//! **Why "nearer by more than a margin", not "until the range ends".** While member k's tube
+//! holds, vx_p never leaves [v̄_k − Δ, v̄_k + Δ]: the plan keeps ξ̄ in Ξ̄_k, whose vx_p rows are
+//! the range pulled in by Z's half-width, and e ∈ Z covers the rest. A rule that kept k until
+//! vx_p left its range would therefore never switch while the guarantee holds, and a driver's
+//! speed change would stall at the edge of the first member. Switching to the nearer member is
+//! what lets the speed move on; the margin is the hysteresis, so that a state halfway between
+//! two v̄ does not switch back and forth. It needs the overlap: with grid step h and overlap M,
+//! the plan reaches v̄_k + h/2 + M − z_vx, and the switch happens at v̄_k + h/2 +
+//! SWITCH_HYSTERESIS/2, so SWITCH_HYSTERESIS < 2(M − z_vx) (0.25 < 2(0.5 − 0.17) for the
+//! paper's car).
 //!
 //! **Why the largest μ not above μ̂.** In this model the inputs are force ratios β = F/(μ F_z):
 //! the nominal plan's forces, its tyre bounds and the yaw-rate bound μg/v̄ all scale with the μ
@@ -35,6 +45,8 @@ use std::path::Path;
 
 /// How far inside a new member's tightened vx_p bounds a state must be to enter it, m/s.
 pub const ENTRY_MARGIN: f64 = 0.1;
+/// A valid current member is left for one whose v̄ is nearer vx_p by more than this, m/s.
+pub const SWITCH_HYSTERESIS: f64 = 0.25;
 /// Parameters of two members may differ by this relative amount and still count as the same
 /// vehicle (they are copied from one template, so they agree exactly unless edited).
 const SAME_VEHICLE_REL: f64 = 1e-12;
@@ -157,18 +169,34 @@ impl TubeFamily {
             let (lo, hi) = vx_bounds(set);
             slack.iter().all(|&s| s >= 0.0) && xi[1] >= lo + margin && xi[1] <= hi - margin
         };
+        let distance = |id: MemberId| (self.cells[id].0 - xi[1]).abs();
+        let entry = (0..self.members.len())
+            .filter(|&id| self.cells[id].1 == mu && inside(id, ENTRY_MARGIN))
+            .min_by(|&a, &b| distance(a).total_cmp(&distance(b)));
         if let Some(c) = current.filter(|&c| c < self.members.len()) {
             let [lo, hi] = self.vx_ranges[c];
-            if self.cells[c].1 == mu && xi[1] >= lo && xi[1] <= hi {
+            let valid = self.cells[c].1 == mu && xi[1] >= lo && xi[1] <= hi;
+            let nearer = entry.filter(|&j| distance(j) + SWITCH_HYSTERESIS < distance(c));
+            if valid && nearer.is_none() {
                 return Some(c);
             }
         }
-        (0..self.members.len())
-            .filter(|&id| self.cells[id].1 == mu && inside(id, ENTRY_MARGIN))
-            .min_by(|&a, &b| {
-                let d = |id: MemberId| (self.cells[id].0 - xi[1]).abs();
-                d(a).total_cmp(&d(b))
-            })
+        entry
+    }
+
+    /// The same members with their untightened constraints and s_Z = y_Z = 0, for a scheduled
+    /// nominal controller (u = ū, no tube) to compare against.
+    pub fn untightened(&self) -> Self {
+        Self {
+            file: self.file.clone(),
+            members: self
+                .members
+                .iter()
+                .map(TubeSet::nominal_untightened)
+                .collect(),
+            cells: self.cells.clone(),
+            vx_ranges: self.vx_ranges.clone(),
+        }
     }
 }
 

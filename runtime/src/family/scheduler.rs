@@ -47,14 +47,18 @@ pub struct Scheduler {
 }
 
 impl Scheduler {
-    /// One controller per member, all with `settings`, built now so that a switch allocates
-    /// nothing.
+    /// One controller per member, all with `settings`, each with its QP workspace built now
+    /// ([`Mpc::prepare`]), so that a switch sets nothing up.
     pub fn new(family: TubeFamily, settings: MpcSettings) -> Result<Self, MpcError> {
         let controllers = family
             .members()
             .iter()
-            .map(|set| Mpc::new(set.clone(), settings.clone()))
-            .collect::<Result<Vec<_>, _>>()?;
+            .map(|set| {
+                let mut c = Mpc::new(set.clone(), settings.clone())?;
+                c.prepare()?;
+                Ok(c)
+            })
+            .collect::<Result<Vec<_>, MpcError>>()?;
         Ok(Self {
             family,
             controllers,
@@ -76,6 +80,18 @@ impl Scheduler {
     /// The active member's set (its K for u = ū + K(ξ − ξ̄), its Z for containment).
     pub fn active_set(&self) -> Option<&TubeSet> {
         self.current.map(|c| &self.family.members()[c])
+    }
+
+    /// Every member tracks `reference` from the next step on ([`Mpc::set_reference`]).
+    pub fn set_reference(&mut self, reference: Option<[f64; 6]>) -> Result<(), MpcError> {
+        self.controllers
+            .iter_mut()
+            .try_for_each(|c| c.set_reference(reference))
+    }
+
+    /// Every member's controller, in member order.
+    pub fn controllers(&self) -> &[Mpc] {
+        &self.controllers
     }
 
     /// Switches so far (the first choice not counted).

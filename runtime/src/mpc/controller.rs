@@ -99,6 +99,33 @@ impl Mpc {
         &self.settings
     }
 
+    /// Track `reference` from the next step on (`None`: (0, v̄, 0, 0, 0, 0)), e.g. a driver's
+    /// speed that changes over time; the QP workspace is kept.
+    pub fn set_reference(&mut self, reference: Option<[f64; 6]>) -> Result<(), MpcError> {
+        if reference.is_some_and(|r| !finite(&r)) {
+            return Err(MpcError::Settings("the reference must be finite".into()));
+        }
+        self.settings.reference = reference;
+        Ok(())
+    }
+
+    /// Build the QP workspace now (Clarabel's solver and its factorisation pattern, set up by
+    /// one solve at (0, v̄, 0, 0, 0, 0)) instead of on the first step, then forget that plan: a
+    /// controller that is switched to later does its set-up before the loop starts.
+    pub fn prepare(&mut self) -> Result<(), MpcError> {
+        if self.qp.is_none() && self.settings.qp_solver == QpSolver::Clarabel {
+            let xi0 = [0.0, self.set.v_nominal(), 0.0, 0.0, 0.0, 0.0];
+            self.step(&xi0, &[0.0; 3], &[], &[])?;
+        }
+        self.reset();
+        Ok(())
+    }
+
+    /// Whether the QP workspace exists (after [`Mpc::prepare`] or a first step).
+    pub fn is_prepared(&self) -> bool {
+        self.qp.is_some() || self.settings.qp_solver != QpSolver::Clarabel
+    }
+
     /// Forget the previous plan (the next step starts from zero increments, and the
     /// active-set solver from no active row).
     pub fn reset(&mut self) {
