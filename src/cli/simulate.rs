@@ -1,15 +1,17 @@
 //! `tubesynth simulate SCENARIO.ron [--set SETFILE] [--trials N] [--controller …] [-o DIR]`.
 
+use super::family::FamilyArgs;
 use super::synth::{certified_set, load_vehicle};
 use super::CliError;
 use crate::io::verify;
 use crate::sim::closed_loop::{Context, Controller};
 use crate::sim::monte_carlo::run_trials;
 use crate::sim::report::{summaries, write_outputs, RunInfo};
-use crate::sim::scenario::{ControllerChoice, PlantChoice};
+use crate::sim::scenario::{ControllerChoice, FamilySource, PlantChoice};
 use crate::sim::Scenario;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+use tubesynth_runtime::family::TubeFamily;
 use tubesynth_runtime::schema::{SchemaFile, TubeFile};
 use tubesynth_runtime::TubeSet;
 
@@ -42,6 +44,10 @@ pub enum ControllerArg {
     Nominal,
     /// Both, on the same realisations.
     Both,
+    /// The scenario's family, scheduled.
+    Family,
+    /// The family, the single tube and the nominal controller.
+    All,
 }
 
 fn scenario_error(path: &Path, message: impl std::fmt::Display) -> CliError {
@@ -78,6 +84,42 @@ fn load_set(args: &SimulateArgs, sc: &Scenario) -> Result<(TubeSet, String), Cli
     Ok((set, label))
 }
 
+/// The scenario's family: built by `tubesynth family` into `OUT/family/` from the scenario's
+/// vehicle, or read from its family file; loaded through `TubeFamily::load` either way, so
+/// every member is checked as a set file is.
+fn load_family(
+    scenario: &Path,
+    sc: &Scenario,
+    dir: &Path,
+    out: &mut dyn std::io::Write,
+) -> Result<Option<(TubeFamily, String)>, CliError> {
+    let base = scenario.parent().unwrap_or(Path::new("."));
+    let path = match &sc.family {
+        None => return Ok(None),
+        Some(FamilySource::File(p)) => base.join(p),
+        Some(FamilySource::Build {
+            speeds,
+            mu,
+            tune_budget,
+        }) => {
+            let args = FamilyArgs {
+                vehicle: base.join(&sc.vehicle),
+                speeds: speeds.clone(),
+                mu: mu.clone(),
+                tune: tune_budget.is_some(),
+                tune_budget: tune_budget.unwrap_or(0),
+                overlap: crate::family::DEFAULT_OVERLAP,
+                fixed_yaw_rate: false,
+                seed: sc.seed,
+                output: dir.join("family"),
+            };
+            super::family::run(args, out)?
+        }
+    };
+    let family = TubeFamily::load(&path).map_err(|e| scenario_error(&path, e))?;
+    Ok(Some((family, path.display().to_string())))
+}
+
 fn clear(d: Option<f64>) -> String {
     d.map_or("-".into(), |d| format!("{d:.3}"))
 }
@@ -95,20 +137,41 @@ pub fn run(args: SimulateArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, 
         Some(ControllerArg::Robust) => ControllerChoice::Robust,
         Some(ControllerArg::Nominal) => ControllerChoice::Nominal,
         Some(ControllerArg::Both) => ControllerChoice::Both,
+        Some(ControllerArg::Family) => ControllerChoice::Family,
+        Some(ControllerArg::All) => ControllerChoice::All,
         None => sc.controller,
     };
     let controllers: Vec<Controller> = match choice {
         ControllerChoice::Robust => vec![Controller::Robust],
         ControllerChoice::Nominal => vec![Controller::Nominal],
         ControllerChoice::Both => vec![Controller::Nominal, Controller::Robust],
+        ControllerChoice::Family => vec![Controller::Family],
+        ControllerChoice::All => vec![Controller::Nominal, Controller::Robust, Controller::Family],
     };
+    if controllers.contains(&Controller::Family) && sc.family.is_none() {
+        return Err(CliError::Usage(format!(
+            "{}: the family controller needs the scenario's `family`",
+            args.scenario.display()
+        )));
+    }
     let (set, set_label) = load_set(&args, &sc)?;
     let dir = args
         .output
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(&sc.name));
     let trials = sc.trials;
-    let ctx = Context::new(sc, set).map_err(|e| scenario_error(&args.scenario, e))?;
+    let family = load_family(&args.scenario, &sc, &dir, out)?;
+    let mut ctx = Context::new(sc, set).map_err(|e| scenario_error(&args.scenario, e))?;
+    if let Some((family, label)) = family {
+        writeln!(
+            out,
+            "family {label}: {} certified members",
+            family.members().len()
+        )?;
+        ctx = ctx
+            .with_family(family)
+            .map_err(|e| scenario_error(&args.scenario, e))?;
+    }
     writeln!(
         out,
         "scenario {} on {set_label}: {trials} trial(s) × {} controller(s), {} steps of {} s",
@@ -140,7 +203,7 @@ pub fn run(args: SimulateArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, 
     writeln!(out, "{} runs in {wall:.1} s", runs.len())?;
     writeln!(
         out,
-        "{:<8} {:>6} {:>18} {:>9} {:>19} {:>10} {:>11} {:>13} {:>12} {:>9}",
+        "{:<8} {:>6} {:>18} {:>9} {:>19} {:>10} {:>11} {:>13} {:>11} {:>12} {:>9}",
         "",
         "trials",
         "collisions CoG/CoP",
@@ -149,13 +212,14 @@ pub fn run(args: SimulateArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, 
         "max|e_y|",
         "in Z",
         "in Z (guar.)",
+        "slack steps",
         "solve p99 ms",
         "fallbacks"
     )?;
     for (name, c) in summaries(&runs) {
         writeln!(
             out,
-            "{:<8} {:>6} {:>18} {:>9} {:>19} {:>10.3} {:>11.4} {:>13} {:>12.2} {:>9}",
+            "{:<8} {:>6} {:>18} {:>9} {:>19} {:>10.3} {:>11.4} {:>13} {:>11} {:>12.2} {:>9}",
             name,
             c.trials,
             format!("{}/{}", c.collisions, c.collisions_cop),
@@ -165,9 +229,39 @@ pub fn run(args: SimulateArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, 
             c.tube_containment,
             c.guaranteed_containment
                 .map_or("n/a".into(), |g| format!("{g:.4} ({})", c.guaranteed_steps)),
+            c.positive_slack_steps,
             c.solve_time_ms.p99,
             c.fallbacks
         )?;
+    }
+    for (name, c) in summaries(&runs) {
+        if !ctx.scenario.speed_profile.is_empty() && c.per_member.is_empty() {
+            writeln!(
+                out,
+                "{name}: max |vx_p − v_ref| {:.2} m/s",
+                c.max_speed_error
+            )?;
+        }
+        if c.per_member.is_empty() {
+            continue;
+        }
+        writeln!(
+            out,
+            "{name}: {} switches, {} steps with no member, max |vx_p − v_ref| {:.2} m/s; per member (v̄, μ): steps, in Z, guaranteed in Z",
+            c.switches, c.no_member_steps, c.max_speed_error
+        )?;
+        for m in &c.per_member {
+            writeln!(
+                out,
+                "  ({:>5}, {:>4}): {:>5} {:>7.4} {:>6}/{}",
+                m.v_nominal,
+                m.mu,
+                m.steps,
+                m.contained as f64 / m.steps.max(1) as f64,
+                m.guaranteed.1,
+                m.guaranteed.0
+            )?;
+        }
     }
     for p in &written {
         writeln!(out, "wrote {}", p.display())?;

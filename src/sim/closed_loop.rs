@@ -12,12 +12,14 @@
 
 use super::clearance::{inside, signed_distance};
 use super::containment::Containment;
+use super::planner::{generators_of, FamilyRuns, Planner};
 use super::plant::{PacejkaPlant, PlantParams};
 use super::scenario::{Friction, PlantChoice, ReplanFrom, Scenario};
 use super::SimError;
 use nalgebra::DMatrix;
+use tubesynth_runtime::family::TubeFamily;
 use tubesynth_runtime::model::{Input, State};
-use tubesynth_runtime::{Mpc, MpcSettings, PlanStatus, TubeSet};
+use tubesynth_runtime::{MpcSettings, PlanStatus, TubeSet};
 
 /// A plan's slack at or below this (it is normalised by each row's half-width) counts as zero.
 pub const SLACK_ZERO: f64 = 1e-6;
@@ -38,8 +40,11 @@ const ABORT_SPEED: f64 = 1.0;
 pub enum Controller {
     /// u = ū + K(ξ − ξ̄) on the tightened sets.
     Robust,
-    /// u = ū on the untightened sets, re-planned from the measured state.
+    /// u = ū on the untightened sets, re-planned from the measured state (with a family: on
+    /// its members untightened, scheduled by the same rule).
     Nominal,
+    /// A scheduled family: u = ū + K_j(ξ − ξ̄) with the active member j.
+    Family,
 }
 
 impl Controller {
@@ -48,16 +53,23 @@ impl Controller {
         match self {
             Self::Robust => "robust",
             Self::Nominal => "nominal",
+            Self::Family => "family",
         }
+    }
+
+    /// It applies u = ū + K(ξ − ξ̄) and has a tube to stay in.
+    pub fn has_tube(self) -> bool {
+        self != Self::Nominal
     }
 }
 
-/// The random draws of one trial, shared by both controllers.
+/// The random draws of one trial, shared by every controller.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Realisation {
-    /// w_k in model coordinates (already mapped into W_d).
-    pub w: Vec<[f64; 6]>,
-    /// True μ at step k.
+    /// w_k's coefficients λ_k ∈ [−1, 1]^m, already scaled by the scenario's factor: w_k = G λ_k
+    /// with G the generators of W_d of the set in effect (members differ in Γ).
+    pub w: Vec<Vec<f64>>,
+    /// True μ at step k (position-dependent friction is evaluated during the run).
     pub mu: Vec<f64>,
 }
 
@@ -78,6 +90,29 @@ pub struct Trace {
     pub cog: Vec<(f64, f64)>,
     /// e_k ∈ Z.
     pub in_tube: Vec<bool>,
+    /// The active family member (`None`: a single set, or no member applies).
+    pub member: Vec<Option<usize>>,
+    /// The driver's reference speed (NaN without a profile).
+    pub v_ref: Vec<f64>,
+    /// True μ.
+    pub mu: Vec<f64>,
+    /// The estimate μ̂ the scheduler read.
+    pub mu_hat: Vec<f64>,
+}
+
+/// Containment while one family member was active.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct MemberRun {
+    /// The member's v̄ (m/s).
+    pub v_nominal: f64,
+    /// Its μ.
+    pub mu: f64,
+    /// Steps it was active.
+    pub steps: usize,
+    /// Of them, with e ∈ Z_j.
+    pub contained: usize,
+    /// Guaranteed steps (Proposition 2.5 since its last re-anchoring) and how many had e ∈ Z_j.
+    pub guaranteed: (usize, usize),
 }
 
 /// Outcome of one run.
@@ -124,6 +159,14 @@ pub struct RunResult {
     pub solve_ms: Vec<f64>,
     /// Plans that fell back to the shifted previous one.
     pub fallbacks: usize,
+    /// Member switches (a scheduled family; the first choice is not one).
+    pub switches: usize,
+    /// Steps at which no member applied (the previous plan ran on).
+    pub no_member_steps: usize,
+    /// Per member that was active, its steps and containment.
+    pub per_member: Vec<MemberRun>,
+    /// The largest |vx_p − v_ref| (m/s; 0 without a speed profile).
+    pub max_speed_error: f64,
     /// The CoG path (s, e_y) per step.
     pub path: Vec<(f64, f64)>,
     /// The full record (when asked for).
@@ -144,6 +187,8 @@ pub struct Context {
     pub plant: PlantParams,
     /// MPC settings.
     pub settings: MpcSettings,
+    /// The scheduled family, if the scenario has one.
+    pub family: Option<FamilyRuns>,
     w_generators: DMatrix<f64>,
     steps: usize,
     /// Proposition 2.5 applies: the plant is f_d and every w_k lies in W_d.
@@ -161,9 +206,7 @@ impl Context {
             )));
         }
         let containment = Containment::new(&set).map_err(SimError::Set)?;
-        let d = &set.file().disturbance;
-        let m = d.generators.first().map_or(0, |r| r.len());
-        let w_generators = DMatrix::from_fn(6, m, |i, j| d.generators[i][j]);
+        let w_generators = generators_of(&set);
         let steps = (scenario.duration_s / set.ts()).round() as usize;
         let params = set.model().model.params;
         let guarantee_applies =
@@ -172,6 +215,7 @@ impl Context {
             guarantee_applies,
             nominal_set: set.nominal_untightened(),
             plant: PlantParams::sedan(params),
+            family: None,
             robust_set: set,
             containment,
             settings,
@@ -179,6 +223,20 @@ impl Context {
             steps,
             scenario,
         })
+    }
+
+    /// Schedule `family` in the runs of [`Controller::Family`] (and of the nominal controller,
+    /// on its members untightened). Its members must share the single set's Ts.
+    pub fn with_family(mut self, family: TubeFamily) -> Result<Self, SimError> {
+        let ts = family.members()[0].ts();
+        if (ts - self.robust_set.ts()).abs() > 1e-12 * ts {
+            return Err(SimError::Scenario(format!(
+                "the family's Ts {ts} differs from the set's {}",
+                self.robust_set.ts()
+            )));
+        }
+        self.family = Some(FamilyRuns::new(family, self.w_generators.ncols())?);
+        Ok(self)
     }
 
     /// Whether the runs' guaranteed-step counts mean anything: the plant is f_d and the
@@ -198,18 +256,15 @@ impl Context {
         let scale = self.scenario.disturbance.scale();
         let m = self.w_generators.ncols();
         let w = (0..self.steps)
-            .map(|_| {
-                let lambda = nalgebra::DVector::from_fn(m, |_, _| noise.uniform(-1.0, 1.0));
-                let w = &self.w_generators * lambda * scale;
-                std::array::from_fn(|i| w[i])
-            })
+            .map(|_| (0..m).map(|_| noise.uniform(-1.0, 1.0) * scale).collect())
             .collect();
         let ts = self.robust_set.ts();
         let nominal_mu = self.robust_set.model().model.params.mu;
-        let mu = match self.scenario.friction {
+        let mu = match &self.scenario.friction {
             Friction::Nominal => vec![nominal_mu; self.steps],
-            Friction::Constant(mu) => vec![mu; self.steps],
-            Friction::Uniform { lo, hi, period_s } => {
+            Friction::Patches { base, .. } => vec![*base; self.steps],
+            Friction::Constant(mu) => vec![*mu; self.steps],
+            &Friction::Uniform { lo, hi, period_s } => {
                 let per = ((period_s / ts).round() as usize).max(1);
                 let mut current = 0.0;
                 (0..self.steps)
@@ -225,8 +280,7 @@ impl Context {
         Realisation { w, mu }
     }
 
-    fn in_nominal_sets(&self, xi_bar: &[f64; 6], u_bar: &[f64; 3]) -> bool {
-        let s = &self.robust_set;
+    fn in_nominal_sets(s: &TubeSet, xi_bar: &[f64; 6], u_bar: &[f64; 3]) -> bool {
         let states_ok = (0..s.state_b().len()).all(|i| {
             let v: f64 = (0..6).map(|j| s.state_a()[(i, j)] * xi_bar[j]).sum();
             v <= s.state_b()[i] + NOMINAL_TOL * (1.0 + s.state_b()[i].abs())
@@ -238,6 +292,21 @@ impl Context {
         states_ok && inputs_ok
     }
 
+    /// The planner of `controller`.
+    fn planner(&self, controller: Controller) -> Result<Planner<'_>, SimError> {
+        let single =
+            |set| Planner::single(set, &self.containment, &self.w_generators, &self.settings);
+        match (controller, &self.family) {
+            (Controller::Robust, _) => single(&self.robust_set),
+            (Controller::Nominal, None) => single(&self.nominal_set),
+            (Controller::Nominal, Some(f)) => Planner::scheduled(f, true, &self.settings),
+            (Controller::Family, Some(f)) => Planner::scheduled(f, false, &self.settings),
+            (Controller::Family, None) => Err(SimError::Scenario(
+                "the family controller needs the scenario's `family`".into(),
+            )),
+        }
+    }
+
     /// Run `controller` on trial `trial` with the draws `real`.
     pub fn run(
         &self,
@@ -247,12 +316,8 @@ impl Context {
         keep_trace: bool,
     ) -> Result<RunResult, SimError> {
         let sc = &self.scenario;
-        let set = match controller {
-            Controller::Robust => &self.robust_set,
-            Controller::Nominal => &self.nominal_set,
-        };
-        let mut mpc = Mpc::new(set.clone(), self.settings.clone()).map_err(SimError::Mpc)?;
-        let ts = set.ts();
+        let mut planner = self.planner(controller)?;
+        let ts = self.robust_set.ts();
         let xi0 = [
             0.0,
             sc.initial.speed,
@@ -261,9 +326,11 @@ impl Context {
             sc.initial.e_y,
             0.0,
         ];
-        let mut plant = Plant::new(sc.plant, self.plant, set, &xi0);
-        let road_lo_hi = set.file().vehicle.envelope.e_y;
-        let p_cop = set.model().model.params.p();
+        let mut plant = Plant::new(sc.plant, self.plant, planner.set(), &xi0);
+        let road_lo_hi = self.robust_set.file().vehicle.envelope.e_y;
+        let p_cop = self.robust_set.model().model.params.p();
+        let n_members = self.family.as_ref().map_or(0, |f| f.family.members().len());
+        let mut per_member = vec![(0usize, 0usize, 0usize, 0usize); n_members];
         let mut r = RunResult {
             controller,
             trial,
@@ -285,6 +352,10 @@ impl Context {
             clipped_steps: 0,
             solve_ms: Vec::new(),
             fallbacks: 0,
+            switches: 0,
+            no_member_steps: 0,
+            per_member: Vec::new(),
+            max_speed_error: 0.0,
             path: Vec::with_capacity(self.steps),
             trace: keep_trace.then(Trace::default),
         };
@@ -305,9 +376,11 @@ impl Context {
         };
         let mut plan: Option<tubesynth_runtime::Plan> = None;
         let (mut age, mut u_prev) = (0usize, [0.0; 3]);
-        // only the robust controller on f_d with w ∈ W_d has a guarantee to check
-        let applies = self.guarantee_applies && controller == Controller::Robust;
+        // only a tube controller on f_d with w ∈ W_d has a guarantee to check
+        let applies = self.guarantee_applies && controller.has_tube();
         let mut guaranteed = applies;
+        let delay = (sc.mu_estimate_delay_s / ts).round() as usize;
+        let mut mu_true = Vec::with_capacity(self.steps);
         for k in 0..self.steps {
             let t = k as f64 * ts;
             let xi = plant.model_state();
@@ -318,14 +391,23 @@ impl Context {
             }
             let cog = check(&mut r, &xi);
             r.path.push(cog);
+            let mu = sc.friction.at_position(xi[5]).unwrap_or(real.mu[k]);
+            mu_true.push(mu);
+            // μ̂ reads the true μ `delay` steps ago
+            let mu_hat = mu_true[k.saturating_sub(delay)];
+            let v_ref = super::scenario::reference_speed(&sc.speed_profile, t);
+            if let Some(v) = v_ref {
+                r.max_speed_error = r.max_speed_error.max((xi[1] - v).abs());
+            }
             // e ∈ Z, when a re-plan from ξ̄ already had to find out (the LP is the costly part)
             let mut known_in_tube = None;
             if k % sc.replan_every == 0 {
-                let start = match (controller, sc.replan_from, &plan) {
-                    (Controller::Robust, ReplanFrom::Nominal, Some(p)) => {
-                        if self.contains(&xi, &p.states[age])? {
+                let mut start = match (controller.has_tube(), sc.replan_from, &plan) {
+                    (true, ReplanFrom::Nominal, Some(p)) => {
+                        let xi_bar = p.states[age.min(p.states.len() - 1)];
+                        if contains(planner.containment(), &xi, &xi_bar)? {
                             known_in_tube = Some(true);
-                            p.states[age]
+                            xi_bar
                         } else {
                             r.reanchors += 1;
                             guaranteed = applies; // e = 0 again
@@ -337,6 +419,9 @@ impl Context {
                         xi
                     }
                 };
+                if let Some(v) = v_ref {
+                    planner.set_reference_speed(v)?;
+                }
                 let visible: Vec<_> = sc
                     .obstacles
                     .iter()
@@ -344,24 +429,48 @@ impl Context {
                     .map(|o| o.obstacle())
                     .collect();
                 let preview = sc.road.preview(start[5], start[1], ts, self.settings.hp);
-                let p = mpc
-                    .step(&start, &u_prev, &visible, &preview)
-                    .map_err(SimError::Mpc)?;
-                r.solve_ms.push(p.solve_time.as_secs_f64() * 1e3);
-                if matches!(p.status, PlanStatus::Fallback(_)) {
-                    r.fallbacks += 1;
+                let re = planner.replan(&xi, &mut start, mu_hat, &u_prev, &visible, &preview)?;
+                if re.switched {
+                    // ξ̄ := ξ: e = 0 ∈ Z_j, and member j's guarantee starts here
+                    r.switches += usize::from(re.counted_switch);
+                    known_in_tube = Some(true);
+                    guaranteed = applies;
+                    plant.use_model_of(planner.set());
                 }
-                plan = Some(p);
-                age = 0;
+                match re.plan {
+                    Some(p) => {
+                        r.solve_ms.push(p.solve_time.as_secs_f64() * 1e3);
+                        if matches!(p.status, PlanStatus::Fallback(_)) {
+                            r.fallbacks += 1;
+                        }
+                        plan = Some(p);
+                        age = 0;
+                    }
+                    None if plan.is_some() => {}
+                    None => {
+                        return Err(SimError::Scenario(format!(
+                            "no family member applies to the initial state (vx_p {:.3} m/s, μ̂ {mu_hat})",
+                            xi[1]
+                        )))
+                    }
+                }
             }
+            let member = planner.member();
+            if n_members > 0 && member.is_none() {
+                // the previous plan runs on; nothing is guaranteed until a member is entered
+                r.no_member_steps += 1;
+                guaranteed = false;
+            }
+            let set = planner.set();
             let p = plan.as_ref().expect("planned at k = 0");
-            let (xi_bar, u_bar) = (p.states[age], p.inputs[age]);
+            let at = age.min(p.inputs.len() - 1);
+            let (xi_bar, u_bar) = (p.states[at], p.inputs[at]);
             let e_in = match known_in_tube {
                 Some(inside) => inside,
-                None => self.contains(&xi, &xi_bar)?,
+                None => contains(planner.containment(), &xi, &xi_bar)?,
             };
             let e: [f64; 6] = std::array::from_fn(|i| xi[i] - xi_bar[i]);
-            r.max_box_ratio = r.max_box_ratio.max(self.containment.box_ratio(&e));
+            r.max_box_ratio = r.max_box_ratio.max(planner.containment().box_ratio(&e));
             r.steps += 1;
             r.contained += usize::from(e_in);
             let slack_zero = p.slack <= SLACK_ZERO;
@@ -371,19 +480,23 @@ impl Context {
                 r.guaranteed.0 += 1;
                 r.guaranteed.1 += usize::from(e_in);
             }
+            if let Some(j) = member {
+                let m = &mut per_member[j];
+                m.0 += 1;
+                m.1 += usize::from(e_in);
+                m.2 += usize::from(guaranteed);
+                m.3 += usize::from(guaranteed && e_in);
+            }
             // the conditions for e_{k+1} ∈ Z
-            guaranteed &= slack_zero && self.in_nominal_sets(&xi_bar, &u_bar);
-            let u = match controller {
-                Controller::Robust => {
-                    let a = set.ancillary(&u_bar, &xi, &xi_bar);
-                    let clipped = a.clipped.iter().any(|c| *c);
-                    r.clipped_steps += usize::from(clipped);
-                    guaranteed &= !clipped;
-                    a.u
-                }
-                Controller::Nominal => std::array::from_fn(|j| {
-                    u_bar[j].clamp(set.actuator_lo()[j], set.actuator_hi()[j])
-                }),
+            guaranteed &= slack_zero && Self::in_nominal_sets(set, &xi_bar, &u_bar);
+            let u = if controller.has_tube() {
+                let a = set.ancillary(&u_bar, &xi, &xi_bar);
+                let clipped = a.clipped.iter().any(|c| *c);
+                r.clipped_steps += usize::from(clipped);
+                guaranteed &= !clipped;
+                a.u
+            } else {
+                std::array::from_fn(|j| u_bar[j].clamp(set.actuator_lo()[j], set.actuator_hi()[j]))
             };
             if let Some(tr) = r.trace.as_mut() {
                 tr.t.push(t);
@@ -393,21 +506,45 @@ impl Context {
                 tr.planned.push(u_bar);
                 tr.cog.push(cog);
                 tr.in_tube.push(e_in);
+                tr.member.push(member);
+                tr.v_ref.push(v_ref.unwrap_or(f64::NAN));
+                tr.mu.push(mu);
+                tr.mu_hat.push(mu_hat);
             }
-            plant.advance(&u, real.mu[k], &sc.road, ts, &mut |xi| {
+            let g = planner.generators();
+            let w: [f64; 6] =
+                std::array::from_fn(|i| (0..g.ncols()).map(|j| g[(i, j)] * real.w[k][j]).sum());
+            plant.advance(&u, mu, &sc.road, ts, &mut |xi| {
                 check(&mut r, xi);
             });
-            plant.disturb(&real.w[k]);
+            plant.disturb(&w);
             u_prev = u_bar;
             age += 1;
         }
+        if let Some(f) = &self.family {
+            r.per_member = per_member
+                .iter()
+                .enumerate()
+                .filter(|(_, m)| m.0 > 0)
+                .map(|(j, m)| {
+                    let (v_nominal, mu) = f.family.cell(j);
+                    MemberRun {
+                        v_nominal,
+                        mu,
+                        steps: m.0,
+                        contained: m.1,
+                        guaranteed: (m.2, m.3),
+                    }
+                })
+                .collect();
+        }
         Ok(r)
     }
+}
 
-    fn contains(&self, xi: &[f64; 6], xi_bar: &[f64; 6]) -> Result<bool, SimError> {
-        let e = std::array::from_fn(|i| xi[i] - xi_bar[i]);
-        self.containment.contains(&e).map_err(SimError::Set)
-    }
+fn contains(z: &Containment, xi: &[f64; 6], xi_bar: &[f64; 6]) -> Result<bool, SimError> {
+    let e = std::array::from_fn(|i| xi[i] - xi_bar[i]);
+    z.contains(&e).map_err(SimError::Set)
 }
 
 /// The plant of a run.
@@ -427,6 +564,14 @@ impl Plant {
                 model: Box::new(set.model().clone()),
                 xi: *xi0,
             },
+        }
+    }
+
+    /// On the model plant, f_d becomes `set`'s (a family member's own model after a switch);
+    /// the Pacejka plant is one car whatever the controller assumes.
+    fn use_model_of(&mut self, set: &TubeSet) {
+        if let Self::Model { model, .. } = self {
+            **model = set.model().clone();
         }
     }
 

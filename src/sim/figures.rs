@@ -58,6 +58,21 @@ fn tube_radius(ctx: &Context) -> &[f64] {
     &ctx.robust_set.file().tube.box_radius
 }
 
+/// Z's box half-widths per step of a trace: the active member's (the last active one while
+/// none applies), or the single set's.
+fn radii<'a>(ctx: &'a Context, tr: &Trace) -> Vec<&'a [f64]> {
+    let mut last = tube_radius(ctx);
+    tr.member
+        .iter()
+        .map(|m| {
+            if let (Some(j), Some(f)) = (m, &ctx.family) {
+                last = &f.family.members()[*j].file().tube.box_radius;
+            }
+            last
+        })
+        .collect()
+}
+
 /// Trajectory of trial 0: nominal plan, actual path and ξ̄ ± Z in e_y, per controller.
 pub fn trajectory(ctx: &Context, runs: &[&RunResult]) -> Figure {
     let mut panels = Vec::new();
@@ -66,12 +81,19 @@ pub fn trajectory(ctx: &Context, runs: &[&RunResult]) -> Figure {
         let nominal: Vec<(f64, f64)> = tr.nominal.iter().map(|x| (x[5], x[4])).collect();
         let actual: Vec<(f64, f64)> = tr.actual.iter().map(|x| (x[5], x[4])).collect();
         let mut shapes = road_and_obstacles(ctx, s_range(&[&actual, &nominal]));
-        if r.controller == Controller::Robust {
-            let y = tube_radius(ctx)[4];
-            let up = tr.nominal.iter().map(|x| (x[5], x[4] + y)).collect();
-            let down = tr.nominal.iter().map(|x| (x[5], x[4] - y)).collect();
-            shapes.push(line("robust bounds ē_y ± y_Z", Role::Tube, up));
-            shapes.push(line("", Role::Tube, down));
+        if r.controller.has_tube() {
+            let radii = radii(ctx, tr);
+            let band = |sign: f64| {
+                (tr.nominal.iter().zip(&radii))
+                    .map(|(x, z)| (x[5], x[4] + sign * z[4]))
+                    .collect()
+            };
+            let label = match r.controller {
+                Controller::Family => "ē_y ± y_Z of the active member",
+                _ => "robust bounds ē_y ± y_Z",
+            };
+            shapes.push(line(label, Role::Tube, band(1.0)));
+            shapes.push(line("", Role::Tube, band(-1.0)));
         }
         shapes.push(line("nominal plan ξ̄", Role::Series(2), nominal));
         shapes.push(line("actual (CoP)", Role::Series(3), actual));
@@ -108,7 +130,7 @@ pub fn states(ctx: &Context, run: &RunResult) -> Option<Figure> {
     let tr = run.trace.as_ref()?;
     let env = &ctx.robust_set.file().vehicle.envelope;
     let bounds = [env.vy_p, env.vx_p, env.yaw_rate, env.e_psi, env.e_y];
-    let z = tube_radius(ctx);
+    let z = radii(ctx, tr);
     let (t0, t1) = (tr.t[0], *tr.t.last()?);
     let panels = (0..5)
         .map(|i| {
@@ -124,16 +146,16 @@ pub fn states(ctx: &Context, run: &RunResult) -> Option<Figure> {
                     vec![(t0, bounds[i].0), (t1, bounds[i].0)],
                 ),
             ];
-            if run.controller == Controller::Robust {
+            if run.controller.has_tube() {
                 shapes.push(line(
                     "ξ̄ ± Z",
                     Role::Tube,
-                    series(tr, |k| tr.nominal[k][i] + z[i]),
+                    series(tr, |k| tr.nominal[k][i] + z[k][i]),
                 ));
                 shapes.push(line(
                     "",
                     Role::Tube,
-                    series(tr, |k| tr.nominal[k][i] - z[i]),
+                    series(tr, |k| tr.nominal[k][i] - z[k][i]),
                 ));
             }
             shapes.push(line(
@@ -199,9 +221,10 @@ pub fn inputs(ctx: &Context, runs: &[&RunResult]) -> Option<Figure> {
                 let (planned, applied) = match r.controller {
                     Controller::Robust => (Role::Series(2), Role::Series(3)),
                     Controller::Nominal => (Role::Series(4), Role::Series(5)),
+                    Controller::Family => (Role::Series(0), Role::Series(1)),
                 };
                 let name = r.controller.name();
-                if r.controller == Controller::Robust {
+                if r.controller.has_tube() {
                     shapes.push(line(
                         &format!("ū ({name})"),
                         planned,
@@ -233,11 +256,12 @@ pub fn inputs(ctx: &Context, runs: &[&RunResult]) -> Option<Figure> {
 pub fn bundle(ctx: &Context, runs: &[RunResult]) -> Figure {
     let paths: Vec<&[(f64, f64)]> = runs.iter().map(|r| r.path.as_slice()).collect();
     let mut shapes = road_and_obstacles(ctx, s_range(&paths));
-    let mut labelled = [false; 2];
+    let mut labelled = [false; 3];
     for r in runs {
         let (slot, role) = match r.controller {
             Controller::Nominal => (0, Role::Series(3)),
             Controller::Robust => (1, Role::Series(0)),
+            Controller::Family => (2, Role::Series(1)),
         };
         let label = if labelled[slot] {
             String::new()
@@ -259,4 +283,48 @@ pub fn bundle(ctx: &Context, runs: &[RunResult]) -> Figure {
         columns: 1,
         panel_size: (1100, 420),
     }
+}
+
+/// Speed and friction of trial 0 against time, with the scheduled family's active member: the
+/// driver's v_ref and each controller's vx_p, the active v̄; the true μ, μ̂ and the active μ.
+pub fn schedule(ctx: &Context, runs: &[&RunResult]) -> Option<Figure> {
+    let fam = ctx.family.as_ref()?;
+    let family_run = runs.iter().find(|r| r.controller == Controller::Family)?;
+    let ft = family_run.trace.as_ref()?;
+    let active = |f: fn((f64, f64)) -> f64| -> Vec<(f64, f64)> {
+        (0..ft.t.len())
+            .filter_map(|k| ft.member[k].map(|j| (ft.t[k], f(fam.family.cell(j)))))
+            .collect()
+    };
+    let mut speed = vec![line(
+        "driver's v_ref",
+        Role::Envelope,
+        series(ft, |k| ft.v_ref[k]),
+    )];
+    speed.push(line("active member's v̄", Role::Tube, active(|c| c.0)));
+    for (i, r) in runs.iter().enumerate() {
+        let Some(tr) = &r.trace else { continue };
+        speed.push(line(
+            &format!("vx_p ({})", r.controller.name()),
+            Role::Series(2 + i),
+            series(tr, |k| tr.actual[k][1]),
+        ));
+    }
+    let friction = vec![
+        line("true μ", Role::Envelope, series(ft, |k| ft.mu[k])),
+        line("μ̂ (delayed)", Role::Series(3), series(ft, |k| ft.mu_hat[k])),
+        line("active member's μ", Role::Tube, active(|c| c.1)),
+    ];
+    Some(Figure {
+        title: format!(
+            "{}: speed, friction and the active member, trial 0",
+            ctx.scenario.name
+        ),
+        panels: vec![
+            time_panel("speed".into(), "vx_p (m/s)".into(), speed),
+            time_panel("friction".into(), "μ (-)".into(), friction),
+        ],
+        columns: 1,
+        panel_size: (1100, 340),
+    })
 }

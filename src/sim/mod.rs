@@ -16,6 +16,7 @@ pub mod figures;
 pub mod force_control;
 pub mod monte_carlo;
 pub mod noise;
+pub mod planner;
 pub mod plant;
 pub mod report;
 pub mod road;

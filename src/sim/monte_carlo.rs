@@ -3,7 +3,7 @@
 //! Trial i draws its realisation once (seed + i) and runs every requested controller on it,
 //! so the controllers are compared on identical disturbances and friction.
 
-use super::closed_loop::{Context, Controller, RunResult};
+use super::closed_loop::{Context, Controller, MemberRun, RunResult};
 use super::SimError;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -90,6 +90,38 @@ pub struct ControllerSummary {
     pub fallbacks: usize,
     /// Runs stopped early.
     pub aborted: usize,
+    /// Member switches (a scheduled family).
+    pub switches: usize,
+    /// Steps at which no member applied.
+    pub no_member_steps: usize,
+    /// Per member, summed over the trials (a scheduled family).
+    pub per_member: Vec<MemberRun>,
+    /// The largest |vx_p − v_ref| (m/s; 0 without a speed profile).
+    pub max_speed_error: f64,
+}
+
+/// The per-member counts of `runs`, summed by (v̄, μ) and sorted by μ, then v̄.
+fn per_member(runs: &[&RunResult]) -> Vec<MemberRun> {
+    let mut out: Vec<MemberRun> = Vec::new();
+    for m in runs.iter().flat_map(|r| &r.per_member) {
+        match out
+            .iter_mut()
+            .find(|o| o.v_nominal == m.v_nominal && o.mu == m.mu)
+        {
+            Some(o) => {
+                o.steps += m.steps;
+                o.contained += m.contained;
+                o.guaranteed.0 += m.guaranteed.0;
+                o.guaranteed.1 += m.guaranteed.1;
+            }
+            None => out.push(m.clone()),
+        }
+    }
+    out.sort_by(|a, b| {
+        a.mu.total_cmp(&b.mu)
+            .then(a.v_nominal.total_cmp(&b.v_nominal))
+    });
+    out
 }
 
 fn frac(a: usize, b: usize) -> f64 {
@@ -138,6 +170,10 @@ impl ControllerSummary {
             solve_time_ms: TimeStats::of(&times),
             fallbacks: runs.iter().map(|r| r.fallbacks).sum(),
             aborted: runs.iter().filter(|r| r.aborted.is_some()).count(),
+            switches: runs.iter().map(|r| r.switches).sum(),
+            no_member_steps: runs.iter().map(|r| r.no_member_steps).sum(),
+            per_member: per_member(runs),
+            max_speed_error: runs.iter().map(|r| r.max_speed_error).fold(0.0, f64::max),
         }
     }
 }

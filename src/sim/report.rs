@@ -33,7 +33,7 @@ pub struct RunInfo {
 
 /// The summary of every controller that ran.
 pub fn summaries(runs: &[RunResult]) -> BTreeMap<&'static str, ControllerSummary> {
-    [Controller::Robust, Controller::Nominal]
+    [Controller::Family, Controller::Robust, Controller::Nominal]
         .into_iter()
         .filter_map(|c| {
             let of: Vec<&RunResult> = runs.iter().filter(|r| r.controller == c).collect();
@@ -55,13 +55,13 @@ pub fn trials_csv(runs: &[RunResult]) -> String {
     let mut s = String::from(
         "trial,controller,collision,collision_cop,road_departure,min_clearance_m,min_clearance_cop_m,max_abs_e_y_m,tube_containment,\
          guaranteed_steps,guaranteed_contained,positive_slack_steps,reanchors,clipped_steps,\
-         solve_median_ms,solve_max_ms,fallbacks,aborted\n",
+         solve_median_ms,solve_max_ms,fallbacks,aborted,switches,no_member_steps,max_speed_error_m_s\n",
     );
     for r in runs {
         let t = super::monte_carlo::TimeStats::of(&r.solve_ms);
         let clearance = fmt_clearance(r.min_clearance);
         s += &format!(
-            "{},{},{},{},{},{},{},{:.4},{:.6},{},{},{},{},{},{:.4},{:.4},{},{}\n",
+            "{},{},{},{},{},{},{},{:.4},{:.6},{},{},{},{},{},{:.4},{:.4},{},{},{},{},{:.4}\n",
             r.trial,
             r.controller.name(),
             r.collision,
@@ -80,7 +80,50 @@ pub fn trials_csv(runs: &[RunResult]) -> String {
             t.max,
             r.fallbacks,
             r.aborted.is_some(),
+            r.switches,
+            r.no_member_steps,
+            r.max_speed_error,
         );
+    }
+    s
+}
+
+/// `trace.csv`: trial 0 of every controller, one row per tube step: the state, the driver's
+/// reference, the friction and its estimate, the active member and e ∈ Z.
+pub fn trace_csv(ctx: &Context, runs: &[&RunResult]) -> String {
+    let mut s = String::from(
+        "controller,t_s,s_m,e_y_m,vx_p_m_s,v_ref_m_s,mu,mu_hat,member_v_nominal,member_mu,in_tube\n",
+    );
+    let fmt = |x: f64| {
+        if x.is_finite() {
+            format!("{x:.6}")
+        } else {
+            String::new()
+        }
+    };
+    for r in runs {
+        let Some(tr) = &r.trace else { continue };
+        for k in 0..tr.t.len() {
+            let cell = match (tr.member[k], &ctx.family) {
+                (Some(j), Some(f)) => f.family.cell(j),
+                _ => (f64::NAN, f64::NAN),
+            };
+            let x = &tr.actual[k];
+            s += &format!(
+                "{},{:.3},{},{},{},{},{},{},{},{},{}\n",
+                r.controller.name(),
+                tr.t[k],
+                fmt(x[5]),
+                fmt(x[4]),
+                fmt(x[1]),
+                fmt(tr.v_ref[k]),
+                fmt(tr.mu[k]),
+                fmt(tr.mu_hat[k]),
+                fmt(cell.0),
+                fmt(cell.1),
+                tr.in_tube[k]
+            );
+        }
     }
     s
 }
@@ -109,15 +152,20 @@ pub fn write_outputs(
     files.push((dir.join("summary.json"), json + "\n"));
     files.push((dir.join("trials.csv"), trials_csv(runs)));
     let first: Vec<&RunResult> = runs.iter().filter(|r| r.trace.is_some()).collect();
+    files.push((dir.join("trace.csv"), trace_csv(ctx, &first)));
     let mut figs = vec![("trajectory.svg", figures::trajectory(ctx, &first))];
     if let Some(r) = first
         .iter()
-        .find(|r| r.controller == Controller::Robust)
+        .find(|r| r.controller == Controller::Family)
+        .or_else(|| first.iter().find(|r| r.controller == Controller::Robust))
         .or(first.first())
     {
         if let Some(f) = figures::states(ctx, r) {
             figs.push(("states.svg", f));
         }
+    }
+    if let Some(f) = figures::schedule(ctx, &first) {
+        figs.push(("schedule.svg", f));
     }
     if let Some(f) = figures::inputs(ctx, &first) {
         figs.push(("inputs.svg", f));

@@ -54,6 +54,46 @@ pub struct Scenario {
     /// Seed of trial 0 (trial i uses seed + i).
     #[serde(default)]
     pub seed: u64,
+    /// The driver's reference speed over time, `[(t s, vx_p m/s), …]`, linear in between and
+    /// held beyond the ends; the MPC tracks (0, v_ref(t), 0, 0, 0, 0). Empty: the set's v̄.
+    #[serde(default)]
+    pub speed_profile: Vec<(f64, f64)>,
+    /// The friction estimate μ̂ a scheduled family reads lags the true μ by this long (s).
+    #[serde(default)]
+    pub mu_estimate_delay_s: f64,
+    /// A tube family to schedule (the `Family` controller, and the nominal one on the same
+    /// members), made from `vehicle` as its template or read from a family file.
+    #[serde(default)]
+    pub family: Option<FamilySource>,
+}
+
+/// Where a scenario's tube family comes from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum FamilySource {
+    /// Built by `tubesynth family` from the scenario's vehicle file into `OUT/family/`.
+    Build {
+        /// `LO:HI:STEP` of v̄ (m/s).
+        speeds: String,
+        /// Comma-separated μ.
+        mu: String,
+        /// Tune every member with this many evaluations.
+        #[serde(default)]
+        tune_budget: Option<usize>,
+    },
+    /// A family file, relative to the scenario file.
+    File(PathBuf),
+}
+
+/// A stretch of road with its own friction.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrictionPatch {
+    /// Start along the road (m).
+    pub from_s: f64,
+    /// End along the road (m).
+    pub to_s: f64,
+    /// μ on it.
+    pub mu: f64,
 }
 
 fn one() -> usize {
@@ -125,7 +165,7 @@ impl Disturbance {
 }
 
 /// The true friction coefficient.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub enum Friction {
     /// The vehicle file's μ (what the controller assumes).
     #[default]
@@ -141,6 +181,28 @@ pub enum Friction {
         /// Redraw period (s).
         period_s: f64,
     },
+    /// `base` everywhere except on the patches, by position along the road.
+    Patches {
+        /// μ off the patches.
+        base: f64,
+        /// The patches.
+        patches: Vec<FrictionPatch>,
+    },
+}
+
+impl Friction {
+    /// μ at road position `s` for the position-dependent kinds (`None` for the others).
+    pub fn at_position(&self, s: f64) -> Option<f64> {
+        match self {
+            Self::Patches { base, patches } => Some(
+                patches
+                    .iter()
+                    .find(|p| p.from_s <= s && s < p.to_s)
+                    .map_or(*base, |p| p.mu),
+            ),
+            _ => None,
+        }
+    }
 }
 
 /// Which controllers a run compares.
@@ -153,6 +215,10 @@ pub enum ControllerChoice {
     /// Both, on the same realisations.
     #[default]
     Both,
+    /// The scheduled family, u = ū + K_j(ξ − ξ̄) with the active member j.
+    Family,
+    /// The family, the single tube and the nominal controller, on the same realisations.
+    All,
 }
 
 /// The plant.
@@ -222,6 +288,20 @@ pub enum SolverChoice {
     Clarabel,
     /// The dual active-set method on the condensed QP.
     DualActiveSet,
+}
+
+/// The driver's reference speed at time `t` (`None` without a profile).
+pub fn reference_speed(profile: &[(f64, f64)], t: f64) -> Option<f64> {
+    let (first, last) = (profile.first()?, profile.last()?);
+    if t <= first.0 {
+        return Some(first.1);
+    }
+    if t >= last.0 {
+        return Some(last.1);
+    }
+    let i = profile.partition_point(|p| p.0 <= t);
+    let ((t0, v0), (t1, v1)) = (profile[i - 1], profile[i]);
+    Some(v0 + (v1 - v0) * (t - t0) / (t1 - t0))
 }
 
 impl MpcChoice {
@@ -315,21 +395,28 @@ impl Scenario {
                 return Err(invalid("disturbance", "the scale must be finite and ≥ 0"));
             }
         }
-        match self.friction {
+        let mu_ok = |mu: f64| mu.is_finite() && mu > 0.0 && mu <= 1.5;
+        match &self.friction {
+            Friction::Patches { base, patches }
+                if mu_ok(*base)
+                    && patches.iter().all(|p| {
+                        mu_ok(p.mu)
+                            && p.from_s.is_finite()
+                            && p.to_s.is_finite()
+                            && p.from_s < p.to_s
+                    }) => {}
             Friction::Nominal => {}
-            Friction::Constant(mu) if mu.is_finite() && mu > 0.0 && mu <= 1.5 => {}
+            Friction::Constant(mu) if mu_ok(*mu) => {}
             Friction::Uniform { lo, hi, period_s }
-                if lo.is_finite()
-                    && hi.is_finite()
-                    && 0.0 < lo
+                if mu_ok(*lo)
+                    && mu_ok(*hi)
                     && lo <= hi
-                    && hi <= 1.5
                     && period_s.is_finite()
-                    && period_s > 0.0 => {}
+                    && *period_s > 0.0 => {}
             f => {
                 return Err(invalid(
                     "friction",
-                    format!("{f:?}: μ must lie in (0, 1.5]"),
+                    format!("{f:?}: μ must lie in (0, 1.5], patches need from_s < to_s"),
                 ))
             }
         }
@@ -338,6 +425,26 @@ impl Scenario {
         }
         if !(self.duration_s.is_finite() && self.duration_s > 0.0 && self.duration_s <= 600.0) {
             return Err(invalid("duration_s", "must lie in (0, 600] s"));
+        }
+        let mut last_t = f64::NEG_INFINITY;
+        for &(t, v) in &self.speed_profile {
+            if !(t.is_finite() && t > last_t && v.is_finite() && v > 1.0) {
+                return Err(invalid(
+                    "speed_profile",
+                    "needs increasing finite times and speeds above 1 m/s",
+                ));
+            }
+            last_t = t;
+        }
+        if !(self.mu_estimate_delay_s.is_finite() && self.mu_estimate_delay_s >= 0.0) {
+            return Err(invalid("mu_estimate_delay_s", "must be finite and ≥ 0"));
+        }
+        if matches!(
+            self.controller,
+            ControllerChoice::Family | ControllerChoice::All
+        ) && self.family.is_none()
+        {
+            return Err(invalid("controller", "Family and All need a `family`"));
         }
         if self.trials == 0 {
             return Err(invalid("trials", "must be at least 1"));
