@@ -147,6 +147,11 @@ fn selection_follows_the_rule() {
     let mut off = at(25.0);
     off[4] = 3.49;
     assert_eq!(fam.select(&off, 0.8, None), None);
+    // what a caller may plan with when nothing applies: μ̂'s μ (else the lowest), nearest v̄
+    assert_eq!(fam.nearest(&off, 0.8), id(25.0, 0.8));
+    assert_eq!(fam.nearest(&at(23.0), 0.9), id(25.0, 0.8));
+    assert_eq!(fam.nearest(&at(29.0), 0.8), id(30.0, 0.8));
+    assert_eq!(fam.nearest(&at(29.0), 0.1), id(25.0, 0.3));
 }
 
 #[test]
@@ -204,7 +209,7 @@ fn the_scheduler_re_anchors_on_a_switch() {
     assert_eq!(code, Some(0), "{out}\n{err}");
     let fam = TubeFamily::load(&dir.join("fam/gao2014.family.json")).unwrap();
     let id = |v: f64, mu: f64| member_id(&fam, v, mu);
-    let (m25, m275) = (id(25.0, 0.8), id(27.5, 0.8));
+    let (m25, m275, m25_low) = (id(25.0, 0.8), id(27.5, 0.8), id(25.0, 0.3));
     let mut s = Scheduler::new(fam, MpcSettings::default()).unwrap();
     // every member's QP workspace exists before the first step
     assert!(s.controllers().iter().all(|c| c.is_prepared()));
@@ -262,6 +267,20 @@ fn the_scheduler_re_anchors_on_a_switch() {
     let p = s.step(&xi, &mut xi_bar, 0.1, &u, &[], &[]).unwrap();
     assert_eq!(p.schedule, Schedule::NoMember);
     assert!(p.plan.is_none() && s.current().is_none());
+    // a caller that must keep driving plans from ξ on the nearest member, which stays inactive
+    let (j, plan) = s.plan_without_member(&xi, 0.1, &u, &[], &[]).unwrap();
+    assert_eq!(j, m25_low);
+    assert_eq!(plan.states[0], xi);
+    assert!(s.current().is_none());
+    // the next selected member is entered by a switch from none
+    let p = s.step(&xi, &mut xi_bar, 0.8, &u, &[], &[]).unwrap();
+    assert_eq!(
+        p.schedule,
+        Schedule::Switched {
+            from: None,
+            to: m275
+        }
+    );
 }
 
 #[test]

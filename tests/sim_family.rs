@@ -58,7 +58,7 @@ fn a_short_speed_sweep_runs_end_to_end() {
     let sc = scenario_copy(&dir, "speed_sweep", |t| {
         t.replace("duration_s: 48.0", "duration_s: 14.0")
     });
-    let (s, out) = simulate(&dir, &sc, &[]);
+    let (s, out) = simulate(&dir, &sc, &["--trials", "1"]);
     assert!(out.contains("family"), "{out}");
     let (fam, single, nominal) = (&s["family"], &s["robust"], &s["nominal"]);
     assert_eq!(f(fam, "collisions"), 0.0, "{fam}");
@@ -133,13 +133,14 @@ fn the_family_controller_without_a_family_is_refused() {
     assert!(err.contains("needs the scenario's `family`"), "{err}");
 }
 
-/// The full 40 → 90 → 40 km/h sweep of docs/families.md on the model plant, 10 trials.
+/// The full 40 → 90 → 40 km/h sweep of docs/families.md on the model plant, the file's 10
+/// trials.
 #[test]
 #[ignore]
 fn the_full_sweep_on_the_model_plant_keeps_every_member_s_tube() {
     let dir = temp_dir("sweep-full");
     let sc = scenario_copy(&dir, "speed_sweep", |t| t);
-    let (s, out) = simulate(&dir, &sc, &["--trials", "10"]);
+    let (s, out) = simulate(&dir, &sc, &[]);
     println!("{out}");
     let fam = &s["family"];
     assert_eq!(f(fam, "collisions"), 0.0, "{fam}");
@@ -154,7 +155,7 @@ fn the_full_sweep_on_the_model_plant_keeps_every_member_s_tube() {
 fn the_full_sweep_on_the_pacejka_plant() {
     let dir = temp_dir("sweep-pacejka");
     let sc = scenario_copy(&dir, "speed_sweep_pacejka", |t| t);
-    let (s, out) = simulate(&dir, &sc, &["--trials", "10"]);
+    let (s, out) = simulate(&dir, &sc, &[]);
     println!("{out}");
     assert_eq!(f(&s["family"], "aborted"), 0.0);
 }

@@ -98,6 +98,10 @@ pub struct Trace {
     pub mu: Vec<f64>,
     /// The estimate μ̂ the scheduler read.
     pub mu_hat: Vec<f64>,
+    /// The slack ε of the plan in effect.
+    pub slack: Vec<f64>,
+    /// The step is covered by the guarantee (see the module docs).
+    pub guaranteed: Vec<bool>,
 }
 
 /// Containment while one family member was active.
@@ -381,6 +385,7 @@ impl Context {
         let mut guaranteed = applies;
         let delay = (sc.mu_estimate_delay_s / ts).round() as usize;
         let mut mu_true = Vec::with_capacity(self.steps);
+        let mut no_member = false;
         for k in 0..self.steps {
             let t = k as f64 * ts;
             let xi = plant.model_state();
@@ -429,35 +434,37 @@ impl Context {
                     .map(|o| o.obstacle())
                     .collect();
                 let preview = sc.road.preview(start[5], start[1], ts, self.settings.hp);
-                let re = planner.replan(&xi, &mut start, mu_hat, &u_prev, &visible, &preview)?;
+                // the plan in effect may bridge one period without a member if a member made it
+                let bridge =
+                    plan.is_some() && !no_member && age + 2 * sc.replan_every <= self.settings.hp;
+                let re =
+                    planner.replan(&xi, &mut start, mu_hat, bridge, &u_prev, &visible, &preview)?;
                 if re.switched {
                     // ξ̄ := ξ: e = 0 ∈ Z_j, and member j's guarantee starts here
                     r.switches += usize::from(re.counted_switch);
                     known_in_tube = Some(true);
                     guaranteed = applies;
+                }
+                if re.switched || (re.no_member && re.plan.is_some()) {
+                    // the model plant is the f_d of the member in charge
                     plant.use_model_of(planner.set());
                 }
-                match re.plan {
-                    Some(p) => {
-                        r.solve_ms.push(p.solve_time.as_secs_f64() * 1e3);
-                        if matches!(p.status, PlanStatus::Fallback(_)) {
-                            r.fallbacks += 1;
-                        }
-                        plan = Some(p);
-                        age = 0;
+                // without a member nothing is guaranteed until one is entered
+                no_member = re.no_member;
+                if let Some(p) = re.plan {
+                    r.solve_ms.push(p.solve_time.as_secs_f64() * 1e3);
+                    if matches!(p.status, PlanStatus::Fallback(_)) {
+                        r.fallbacks += 1;
                     }
-                    None if plan.is_some() => {}
-                    None => {
-                        return Err(SimError::Scenario(format!(
-                            "no family member applies to the initial state (vx_p {:.3} m/s, μ̂ {mu_hat})",
-                            xi[1]
-                        )))
+                    if no_member {
+                        known_in_tube = Some(true); // the nearest member's plan from ξ
                     }
+                    plan = Some(p);
+                    age = 0;
                 }
             }
             let member = planner.member();
-            if n_members > 0 && member.is_none() {
-                // the previous plan runs on; nothing is guaranteed until a member is entered
+            if no_member {
                 r.no_member_steps += 1;
                 guaranteed = false;
             }
@@ -476,6 +483,7 @@ impl Context {
             let slack_zero = p.slack <= SLACK_ZERO;
             r.positive_slack_steps += usize::from(!slack_zero);
             r.max_slack = r.max_slack.max(p.slack);
+            let step_guaranteed = guaranteed;
             if guaranteed {
                 r.guaranteed.0 += 1;
                 r.guaranteed.1 += usize::from(e_in);
@@ -510,6 +518,8 @@ impl Context {
                 tr.v_ref.push(v_ref.unwrap_or(f64::NAN));
                 tr.mu.push(mu);
                 tr.mu_hat.push(mu_hat);
+                tr.slack.push(p.slack);
+                tr.guaranteed.push(step_guaranteed);
             }
             let g = planner.generators();
             let w: [f64; 6] =

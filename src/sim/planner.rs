@@ -55,13 +55,17 @@ pub fn generators_of(set: &TubeSet) -> DMatrix<f64> {
 
 /// The outcome of one re-plan.
 pub struct Replanned {
-    /// The plan (`None`: no family member applies).
+    /// The plan (`None`: no member applied and the plan in effect runs on for one more
+    /// re-plan period, as the caller allowed).
     pub plan: Option<Plan>,
     /// The plan starts from a re-anchored ξ̄ := ξ because the member changed (or was first
     /// chosen).
     pub switched: bool,
     /// The member changed from another one (the first choice is not a switch).
     pub counted_switch: bool,
+    /// No member applied: the plan in effect runs on, or the plan is the nearest member's from
+    /// ξ; either way with no guarantee.
+    pub no_member: bool,
 }
 
 /// The planner of one run.
@@ -85,7 +89,7 @@ pub enum Planner<'a> {
         containments: &'a [Containment],
         /// W_d's generators per member.
         generators: &'a [DMatrix<f64>],
-        /// The member whose set applies while none is active (the last active one).
+        /// The member whose set applies while none is active (the one planned with).
         last: usize,
     },
 }
@@ -135,7 +139,8 @@ impl<'a> Planner<'a> {
         }
     }
 
-    /// The set that applies now: the single one, the active member, or the last active one.
+    /// The set that applies now: the single one, the active member, or while none is active
+    /// the one the plan was made with.
     pub fn set(&self) -> &TubeSet {
         match self {
             Self::Single { set, .. } => set,
@@ -182,12 +187,16 @@ impl<'a> Planner<'a> {
     }
 
     /// Plan from `start` (the measured ξ, or ξ̄ of the plan in effect); a scheduled planner
-    /// first picks the member for (ξ, μ̂) and re-anchors `start` := ξ on a switch.
+    /// first picks the member for (ξ, μ̂) and re-anchors `start` := ξ on a switch. When no
+    /// member applies, `bridge` lets the plan in effect run on (no plan is returned); without
+    /// it the nearest member plans from ξ.
+    #[allow(clippy::too_many_arguments)]
     pub fn replan(
         &mut self,
         xi: &[f64; 6],
         start: &mut [f64; 6],
         mu_hat: f64,
+        bridge: bool,
         u_prev: &[f64; 3],
         obstacles: &[Obstacle],
         preview: &[f64],
@@ -200,6 +209,7 @@ impl<'a> Planner<'a> {
                 ),
                 switched: false,
                 counted_switch: false,
+                no_member: false,
             }),
             Self::Scheduled {
                 scheduler, last, ..
@@ -207,15 +217,31 @@ impl<'a> Planner<'a> {
                 let s = scheduler
                     .step(xi, start, mu_hat, u_prev, obstacles, preview)
                     .map_err(SimError::Mpc)?;
-                if let Some(c) = scheduler.current() {
-                    *last = c;
-                }
                 let (switched, counted_switch) = match s.schedule {
                     Schedule::Switched { from, .. } => (true, from.is_some()),
                     Schedule::Kept(_) | Schedule::NoMember => (false, false),
                 };
+                let plan = match s.plan {
+                    Some(p) => Some(p),
+                    // a short gap (μ̂ has just changed, or ξ is briefly outside every Ξ̄): the
+                    // plan in effect, made by a member, bridges it
+                    None if bridge => None,
+                    None => {
+                        // a longer one: keep driving on the nearest member, re-planned from ξ
+                        *start = *xi;
+                        let (j, p) = scheduler
+                            .plan_without_member(xi, mu_hat, u_prev, obstacles, preview)
+                            .map_err(SimError::Mpc)?;
+                        *last = j;
+                        Some(p)
+                    }
+                };
+                if let Some(c) = scheduler.current() {
+                    *last = c;
+                }
                 Ok(Replanned {
-                    plan: s.plan,
+                    no_member: scheduler.current().is_none(),
+                    plan,
                     switched,
                     counted_switch,
                 })

@@ -89,10 +89,11 @@ pub fn trials_csv(runs: &[RunResult]) -> String {
 }
 
 /// `trace.csv`: trial 0 of every controller, one row per tube step: the state, the driver's
-/// reference, the friction and its estimate, the active member and e ∈ Z.
+/// reference, the friction and its estimate, the active member, e ∈ Z, the plan's slack and
+/// whether the step is guaranteed.
 pub fn trace_csv(ctx: &Context, runs: &[&RunResult]) -> String {
     let mut s = String::from(
-        "controller,t_s,s_m,e_y_m,vx_p_m_s,v_ref_m_s,mu,mu_hat,member_v_nominal,member_mu,in_tube\n",
+        "controller,t_s,s_m,e_y_m,vx_p_m_s,v_ref_m_s,mu,mu_hat,member_v_nominal,member_mu,in_tube,slack,guaranteed\n",
     );
     let fmt = |x: f64| {
         if x.is_finite() {
@@ -110,7 +111,7 @@ pub fn trace_csv(ctx: &Context, runs: &[&RunResult]) -> String {
             };
             let x = &tr.actual[k];
             s += &format!(
-                "{},{:.3},{},{},{},{},{},{},{},{},{}\n",
+                "{},{:.3},{},{},{},{},{},{},{},{},{},{:.3e},{}\n",
                 r.controller.name(),
                 tr.t[k],
                 fmt(x[5]),
@@ -121,7 +122,9 @@ pub fn trace_csv(ctx: &Context, runs: &[&RunResult]) -> String {
                 fmt(tr.mu_hat[k]),
                 fmt(cell.0),
                 fmt(cell.1),
-                tr.in_tube[k]
+                tr.in_tube[k],
+                tr.slack[k],
+                tr.guaranteed[k]
             );
         }
     }

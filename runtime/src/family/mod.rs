@@ -184,6 +184,20 @@ impl TubeFamily {
         entry
     }
 
+    /// The member a caller can plan with when [`TubeFamily::select`] finds none: the one of the
+    /// μ that μ̂ calls for (the smallest μ when μ̂ is below them all) whose v̄ is nearest vx_p.
+    /// Nothing is guaranteed for it: ξ may lie outside its envelope, which is why the rule
+    /// refused it.
+    pub fn nearest(&self, xi: &[f64; 6], mu_hat: f64) -> MemberId {
+        let lowest = self.cells.iter().map(|c| c.1).fold(f64::INFINITY, f64::min);
+        let mu = self.mu_for(mu_hat).unwrap_or(lowest);
+        let distance = |id: MemberId| (self.cells[id].0 - xi[1]).abs();
+        (0..self.members.len())
+            .filter(|&id| self.cells[id].1 == mu)
+            .min_by(|&a, &b| distance(a).total_cmp(&distance(b)))
+            .unwrap_or(0)
+    }
+
     /// The same members with their untightened constraints and s_Z = y_Z = 0, for a scheduled
     /// nominal controller (u = ū, no tube) to compare against.
     pub fn untightened(&self) -> Self {

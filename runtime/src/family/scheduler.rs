@@ -94,6 +94,26 @@ impl Scheduler {
         &self.controllers
     }
 
+    /// After [`Schedule::NoMember`], for a caller that must keep driving: plan from ξ with the
+    /// [`TubeFamily::nearest`] member's controller. No member becomes active, nothing is
+    /// guaranteed, and the next member the rule selects is entered by a switch (ξ̄ := ξ).
+    pub fn plan_without_member(
+        &mut self,
+        xi: &[f64; 6],
+        mu_hat: f64,
+        u_prev: &[f64; 3],
+        obstacles: &[Obstacle],
+        preview: &[f64],
+    ) -> Result<(MemberId, Plan), MpcError> {
+        if !xi.iter().all(|x| x.is_finite()) || !mu_hat.is_finite() {
+            return Err(MpcError::Input("state and μ̂ must be finite".into()));
+        }
+        self.current = None;
+        let j = self.family.nearest(xi, mu_hat);
+        let plan = self.controllers[j].step(xi, u_prev, obstacles, preview)?;
+        Ok((j, plan))
+    }
+
     /// Switches so far (the first choice not counted).
     pub fn switches(&self) -> usize {
         self.switches
