@@ -296,11 +296,14 @@ pub fn schedule(ctx: &Context, runs: &[&RunResult]) -> Option<Figure> {
             .filter_map(|k| ft.member[k].map(|j| (ft.t[k], f(fam.family.cell(j)))))
             .collect()
     };
-    let mut speed = vec![line(
-        "driver's v_ref",
-        Role::Envelope,
-        series(ft, |k| ft.v_ref[k]),
-    )];
+    let mut speed = Vec::new();
+    if ft.v_ref.iter().all(|v| v.is_finite()) {
+        speed.push(line(
+            "driver's v_ref",
+            Role::Envelope,
+            series(ft, |k| ft.v_ref[k]),
+        ));
+    }
     speed.push(line("active member's v̄", Role::Tube, active(|c| c.0)));
     for (i, r) in runs.iter().enumerate() {
         let Some(tr) = &r.trace else { continue };
