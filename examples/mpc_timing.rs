@@ -2,7 +2,7 @@
 //!
 //! Usage: `mpc_timing INPUT.json [--reps R]` with INPUT
 //! `{"set": "sets/gao2014.tube.ron", "mode": "rti" | "converged", "hp", "hc", "hi",
-//!   "solver": "clarabel" (default) | "dual_active_set",
+//!   "solver": "clarabel" | "dual_active_set" (default),
 //!   "cases": [{"name", "xi0": [6], "u_prev": [3], "obstacles": [[s_o, y_o, a_o, b_o], …],
 //!              "preview": [ψ̇_d per step]}]}`.
 //! Each case is solved R times from a fresh controller (cold: setup included, no previous
@@ -70,8 +70,8 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             SqpMode::RealTime
         },
         qp_solver: match input.solver.as_str() {
-            "" | "clarabel" => QpSolver::Clarabel,
-            "dual_active_set" => QpSolver::DualActiveSet,
+            "clarabel" => QpSolver::Clarabel,
+            "" | "dual_active_set" => QpSolver::DualActiveSet,
             other => return Err(format!("unknown solver {other:?}").into()),
         },
         ..MpcSettings::default()

@@ -8,8 +8,8 @@ The cases are written to a temp dir as one JSON file per horizon and mode and gi
 (one JSON line per case: {"name", "median_s", "max_s", "built_median_s", "warm_median_s", "cost", "slack",
 "status", "inputs", "states", ...}), once with "mode": "converged" (full SQP: the NLP optimum
 our side finds; the cost is compared) and once with "mode": "rti" (its warm time is shown),
-for each of our two QP solvers ("solver": "clarabel", the sparse interior-point default, and
-"dual_active_set", the condensed Goldfarb-Idnani solver).
+for each of our two QP solvers ("solver": "clarabel", the sparse interior-point solver, and
+"dual_active_set", the condensed Goldfarb-Idnani solver and the runtime's default).
 The peer states the same NLP (37) in CasADi (multiple shooting, states as variables) and solves
 it with IPOPT from zero increments (dv = 0, eps = 0, states from the rollout with u = u_prev):
   min  sum_{k<Hp} |xi_k - xi_ref|_Q^2 + |u_k|_R^2 + |du_k|_S^2 + lambda eps

@@ -322,6 +322,19 @@ fn an_infeasible_qp_falls_back_with_a_status_on_either_solver() {
             plan.inputs.iter().all(|u| *u == u_prev),
             "{solver:?}: holds u(t−1)"
         );
+        // the active-set solver reports the infeasibility, its Clarabel net confirms it
+        if solver == QpSolver::DualActiveSet {
+            assert_eq!(plan.qp_resolves, 1);
+            let PlanStatus::Fallback(why) = &plan.status else {
+                unreachable!()
+            };
+            assert!(
+                why.contains("active set Infeasible, then Clarabel"),
+                "{why}"
+            );
+        } else {
+            assert_eq!(plan.qp_resolves, 0);
+        }
     }
 }
 

@@ -163,6 +163,8 @@ pub struct RunResult {
     pub solve_ms: Vec<f64>,
     /// Plans that fell back to the shifted previous one.
     pub fallbacks: usize,
+    /// QPs that the active-set solver left to its Clarabel safety net.
+    pub qp_resolves: usize,
     /// Member switches (a scheduled family; the first choice is not one).
     pub switches: usize,
     /// Steps at which no member applied (the previous plan ran on).
@@ -356,6 +358,7 @@ impl Context {
             clipped_steps: 0,
             solve_ms: Vec::new(),
             fallbacks: 0,
+            qp_resolves: 0,
             switches: 0,
             no_member_steps: 0,
             per_member: Vec::new(),
@@ -453,6 +456,7 @@ impl Context {
                 no_member = re.no_member;
                 if let Some(p) = re.plan {
                     r.solve_ms.push(p.solve_time.as_secs_f64() * 1e3);
+                    r.qp_resolves += p.qp_resolves as usize;
                     if matches!(p.status, PlanStatus::Fallback(_)) {
                         r.fallbacks += 1;
                     }

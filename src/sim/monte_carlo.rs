@@ -88,6 +88,8 @@ pub struct ControllerSummary {
     pub solve_time_ms: TimeStats,
     /// Plans that fell back.
     pub fallbacks: usize,
+    /// QPs the active-set solver left to its Clarabel safety net.
+    pub qp_resolves: usize,
     /// Runs stopped early.
     pub aborted: usize,
     /// Member switches (a scheduled family).
@@ -169,6 +171,7 @@ impl ControllerSummary {
             clipped_steps: runs.iter().map(|r| r.clipped_steps).sum(),
             solve_time_ms: TimeStats::of(&times),
             fallbacks: runs.iter().map(|r| r.fallbacks).sum(),
+            qp_resolves: runs.iter().map(|r| r.qp_resolves).sum(),
             aborted: runs.iter().filter(|r| r.aborted.is_some()).count(),
             switches: runs.iter().map(|r| r.switches).sum(),
             no_member_steps: runs.iter().map(|r| r.no_member_steps).sum(),

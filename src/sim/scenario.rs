@@ -283,10 +283,11 @@ pub struct MpcChoice {
 /// The runtime crate's QP solvers ([`tubesynth_runtime::QpSolver`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum SolverChoice {
-    /// Clarabel on the sparse multiple-shooting QP (the runtime's default).
-    #[default]
+    /// Clarabel on the sparse multiple-shooting QP.
     Clarabel,
-    /// The dual active-set method on the condensed QP.
+    /// The dual active-set method on the condensed QP, with Clarabel as its safety net (the
+    /// runtime's default).
+    #[default]
     DualActiveSet,
 }
 

@@ -1,7 +1,9 @@
 //! The MPC controller: one call per re-plan, returning a plan (never panicking on a failed QP).
 
 use super::condensed::{condense, CondensedQp};
-use super::dual_active_set::{self, DasStatus};
+#[cfg(doc)]
+use super::das;
+use super::dual_active_set::{self as das, DasStatus};
 use super::obstacle::Obstacle;
 use super::problem::{assemble, inputs, row_scales, simulate, Layout};
 use super::qp::{Qp, QpResult};
@@ -50,6 +52,10 @@ pub struct Plan {
     pub qp_iterations: u32,
     /// QPs solved.
     pub sqp_iterations: usize,
+    /// QPs of this step that the active-set solver did not solve to [`das::KKT_TOL`] (step
+    /// limit, a failed check, or a reported infeasibility) and Clarabel re-solved: the safety
+    /// net of [`QpSolver::DualActiveSet`].
+    pub qp_resolves: u32,
     /// Wall-clock time of the step.
     pub solve_time: Duration,
     /// The cost of (37) on the nonlinear prediction, λε included.
@@ -70,6 +76,27 @@ pub struct Mpc {
 
 fn finite(xs: &[f64]) -> bool {
     xs.iter().all(|x| x.is_finite())
+}
+
+/// The sparse multiple-shooting QP at the iterate (inputs `u`, trajectory `traj`) by
+/// Clarabel, its workspace `qp` built on first use and updated in place after.
+fn clarabel(
+    qp: &mut Option<Qp>,
+    (set, st, lay, scales): (&TubeSet, &MpcSettings, &Layout, &[f64]),
+    u: &[Input],
+    traj: &[State],
+    u_prev: &Input,
+    obstacles: &[Obstacle],
+) -> Result<QpResult, String> {
+    let data = assemble(set, st, lay, scales, u, traj, u_prev, obstacles);
+    match qp.as_mut() {
+        Some(qp) => qp.update_and_solve(&data),
+        None => Qp::new(&data, st.qp_max_iter).map(|mut new| {
+            let r = new.solve();
+            *qp = Some(new);
+            r
+        }),
+    }
 }
 
 impl Mpc {
@@ -109,21 +136,27 @@ impl Mpc {
         Ok(())
     }
 
-    /// Build the QP workspace now (Clarabel's solver and its factorisation pattern, set up by
-    /// one solve at (0, v̄, 0, 0, 0, 0)) instead of on the first step, then forget that plan: a
-    /// controller that is switched to later does its set-up before the loop starts.
+    /// Build Clarabel's workspace now (its solver and factorisation pattern, set up by one
+    /// solve at (0, v̄, 0, 0, 0, 0)) instead of on first use, then forget that plan. Clarabel is
+    /// the solver of [`QpSolver::Clarabel`] and the safety net of [`QpSolver::DualActiveSet`],
+    /// so either way nothing is set up inside the loop later, not even on a switch to this
+    /// controller.
     pub fn prepare(&mut self) -> Result<(), MpcError> {
-        if self.qp.is_none() && self.settings.qp_solver == QpSolver::Clarabel {
+        if self.qp.is_none() {
+            let solver = self.settings.qp_solver;
+            self.settings.qp_solver = QpSolver::Clarabel;
             let xi0 = [0.0, self.set.v_nominal(), 0.0, 0.0, 0.0, 0.0];
-            self.step(&xi0, &[0.0; 3], &[], &[])?;
+            let r = self.step(&xi0, &[0.0; 3], &[], &[]);
+            self.settings.qp_solver = solver;
+            r?;
         }
         self.reset();
         Ok(())
     }
 
-    /// Whether the QP workspace exists (after [`Mpc::prepare`] or a first step).
+    /// Whether Clarabel's workspace exists (after [`Mpc::prepare`], or a first Clarabel solve).
     pub fn is_prepared(&self) -> bool {
-        self.qp.is_some() || self.settings.qp_solver != QpSolver::Clarabel
+        self.qp.is_some()
     }
 
     /// Forget the previous plan (the next step starts from zero increments, and the
@@ -160,32 +193,20 @@ impl Mpc {
             SqpMode::RealTime => 1,
             SqpMode::Converged => st.max_sqp_iterations,
         };
-        let (mut qp_iterations, mut sqp_iterations) = (0, 0);
+        let (mut qp_iterations, mut sqp_iterations, mut qp_resolves) = (0, 0, 0);
         let mut status = PlanStatus::NotConverged;
         for _ in 0..iterations {
             let u = inputs(st, lay, &z, &u_prev);
             let traj = simulate(&self.set.model, &xi0, &u, preview);
             let result = match st.qp_solver {
-                QpSolver::Clarabel => {
-                    let data = assemble(
-                        &self.set,
-                        st,
-                        lay,
-                        &self.scales,
-                        &u,
-                        &traj,
-                        &u_prev,
-                        &obstacles,
-                    );
-                    match self.qp.as_mut() {
-                        Some(qp) => qp.update_and_solve(&data),
-                        None => Qp::new(&data, st.qp_max_iter).map(|mut qp| {
-                            let r = qp.solve();
-                            self.qp = Some(qp);
-                            r
-                        }),
-                    }
-                }
+                QpSolver::Clarabel => clarabel(
+                    &mut self.qp,
+                    (&self.set, st, lay, &self.scales),
+                    &u,
+                    &traj,
+                    &u_prev,
+                    &obstacles,
+                ),
                 QpSolver::DualActiveSet => {
                     let c = condense(
                         &self.set,
@@ -199,7 +220,7 @@ impl Mpc {
                     );
                     // each row enters at most a few times; far above what a solve needs
                     let limit = 4 * (c.d.len() as u32 + lay.nz as u32);
-                    let s = dual_active_set::solve_from(
+                    let s = das::solve_from(
                         &c.h,
                         &c.g,
                         &c.ct,
@@ -208,23 +229,49 @@ impl Mpc {
                         &self.active_guess,
                         limit,
                     );
-                    self.active_guess = s.active.iter().map(|a| a.0).collect();
-                    Ok(QpResult {
-                        z: (s.status == DasStatus::Solved).then(|| CondensedQp::to_layout(&s.x)),
-                        status: format!("{:?}", s.status),
-                        iterations: s.iterations,
-                    })
+                    let accepted = s.status == DasStatus::Solved
+                        && das::kkt_residuals(&c.h, &c.g, &c.ct, &c.d, &s).worst() <= das::KKT_TOL;
+                    if accepted {
+                        self.active_guess = s.active.iter().map(|a| a.0).collect();
+                        Ok(QpResult {
+                            z: Some(CondensedQp::to_layout(&s.x)),
+                            status: "Solved".into(),
+                            iterations: s.iterations,
+                        })
+                    } else {
+                        // the safety net: the same subproblem by Clarabel, in this step
+                        qp_resolves += 1;
+                        self.active_guess.clear();
+                        clarabel(
+                            &mut self.qp,
+                            (&self.set, st, lay, &self.scales),
+                            &u,
+                            &traj,
+                            &u_prev,
+                            &obstacles,
+                        )
+                        .map(|r| QpResult {
+                            iterations: r.iterations + s.iterations,
+                            status: format!(
+                                "active set {:?}, then Clarabel {}",
+                                s.status, r.status
+                            ),
+                            ..r
+                        })
+                    }
                 }
             };
             sqp_iterations += 1;
             let r = match result {
                 Ok(r) => r,
-                Err(e) => return Ok(self.fallback(&xi0, &u_prev, preview, e, started)),
+                Err(e) => {
+                    return Ok(self.fallback(&xi0, &u_prev, preview, e, started, qp_resolves))
+                }
             };
             qp_iterations += r.iterations;
             let Some(znew) = r.z else {
                 let why = format!("QP {:?} after {} iterations", r.status, r.iterations);
-                return Ok(self.fallback(&xi0, &u_prev, preview, why, started));
+                return Ok(self.fallback(&xi0, &u_prev, preview, why, started, qp_resolves));
             };
             let znew = DVector::from_column_slice(&znew[..lay.nz]);
             let step = (&znew - &z).rows(0, lay.nz - 1).amax();
@@ -247,10 +294,48 @@ impl Mpc {
             status,
             qp_iterations,
             sqp_iterations,
+            qp_resolves,
             solve_time: started.elapsed(),
         };
         self.previous = Some(plan.clone());
         Ok(plan)
+    }
+
+    /// The condensed QP that [`QpSolver::DualActiveSet`] solves first at this step (linearised
+    /// along the shifted previous plan), for inspection and testing; nothing is solved and the
+    /// controller is unchanged.
+    pub fn condensed_qp(
+        &self,
+        xi0: &[f64; 6],
+        u_prev: &[f64; 3],
+        obstacles: &[Obstacle],
+        preview: &[f64],
+    ) -> Result<CondensedQp, MpcError> {
+        if !finite(xi0) || !finite(u_prev) || !finite(preview) {
+            return Err(MpcError::Input(
+                "state, previous input and preview must be finite".into(),
+            ));
+        }
+        if let Some(o) = obstacles.iter().find(|o| !o.is_valid()) {
+            return Err(MpcError::Input(format!("invalid obstacle {o:?}")));
+        }
+        let xi0 = State::from_column_slice(xi0);
+        let u_prev = Input::from_column_slice(u_prev);
+        let obstacles = self.in_view(&xi0, obstacles);
+        let (st, lay) = (&self.settings, &self.layout);
+        let z = self.initial_guess(&u_prev);
+        let u = inputs(st, lay, &z, &u_prev);
+        let traj = simulate(&self.set.model, &xi0, &u, preview);
+        Ok(condense(
+            &self.set,
+            st,
+            lay,
+            &self.scales,
+            &z,
+            &traj,
+            &u_prev,
+            &obstacles,
+        ))
     }
 
     /// The obstacles the QP has slots for: the nearest ones not yet passed.
@@ -316,6 +401,7 @@ impl Mpc {
         preview: &[f64],
         why: String,
         started: Instant,
+        qp_resolves: u32,
     ) -> Plan {
         let hp = self.settings.hp;
         let u: Vec<Input> = match &self.previous {
@@ -333,6 +419,7 @@ impl Mpc {
             status: PlanStatus::Fallback(why),
             qp_iterations: 0,
             sqp_iterations: 0,
+            qp_resolves,
             solve_time: started.elapsed(),
         };
         self.previous = Some(plan.clone());

@@ -353,12 +353,74 @@ impl<'a> State<'a> {
     }
 }
 
+/// The safety net's tolerance on [`KktResiduals::worst`]: a solve the controller accepts meets
+/// its KKT conditions to this, each residual relative to the data's scale. The method itself
+/// ends at about 1e-14; anything near this bound means rounding has taken over.
+pub const KKT_TOL: f64 = 1e-7;
+
+/// How well a solution meets the KKT conditions of min ½xᵀHx + gᵀx s.t. Cᵀx ≤ d, each part
+/// relative to the data's scale.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KktResiduals {
+    /// ‖Hx + g + Σ u_i c_i‖∞ / (1 + ‖g‖∞ + ‖H‖∞‖x‖∞).
+    pub stationarity: f64,
+    /// max_i (c_iᵀx − d_i)⁺ / (1 + |d_i| + ‖c_i‖‖x‖).
+    pub primal: f64,
+    /// The most negative multiplier, relative to the largest (0 when none is negative).
+    pub dual: f64,
+    /// max over the active rows of |c_iᵀx − d_i| / (1 + |d_i| + ‖c_i‖‖x‖).
+    pub complementarity: f64,
+}
+
+impl KktResiduals {
+    /// The largest of the four.
+    pub fn worst(&self) -> f64 {
+        self.stationarity
+            .max(self.primal)
+            .max(self.dual)
+            .max(self.complementarity)
+    }
+}
+
+/// The KKT residuals of `sol` for the QP (H, g, ct, d) (one row normal per column of `ct`).
+pub fn kkt_residuals(
+    h: &DMatrix<f64>,
+    g: &DVector<f64>,
+    ct: &DMatrix<f64>,
+    d: &DVector<f64>,
+    sol: &DasSolution,
+) -> KktResiduals {
+    let x = &sol.x;
+    let xn = x.norm();
+    let mut grad = h * x + g;
+    let umax = sol.active.iter().map(|a| a.1.abs()).fold(0.0, f64::max);
+    let (mut dual, mut complementarity) = (0.0f64, 0.0f64);
+    for &(i, ui) in &sol.active {
+        grad.axpy(ui, &ct.column(i), 1.0);
+        dual = dual.max(-ui / (1.0 + umax));
+        let gap = (ct.column(i).dot(x) - d[i]).abs();
+        complementarity = complementarity.max(gap / (1.0 + d[i].abs() + ct.column(i).norm() * xn));
+    }
+    let primal = (0..d.len())
+        .map(|i| {
+            let v = (ct.column(i).dot(x) - d[i]).max(0.0);
+            v / (1.0 + d[i].abs() + ct.column(i).norm() * xn)
+        })
+        .fold(0.0, f64::max);
+    let scale = 1.0 + g.amax() + h.amax() * h.nrows() as f64 * x.amax();
+    KktResiduals {
+        stationarity: grad.amax() / scale,
+        primal,
+        dual,
+        complementarity,
+    }
+}
+
 /// Rounds of dropping negative multipliers in a warm start before it gives up.
 const WARM_ROUNDS: usize = 4;
 
 /// Solve min ½xᵀHx + gᵀx s.t. `ct.column(i)ᵀ x ≤ d[i]`, from the unconstrained minimum.
 /// `ct` is n × m (one constraint normal per column, so each is contiguous).
-#[cfg(test)]
 pub fn solve(
     h: &DMatrix<f64>,
     g: &DVector<f64>,

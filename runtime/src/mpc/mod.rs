@@ -22,6 +22,13 @@ mod problem;
 mod qp;
 mod settings;
 
+pub use condensed::CondensedQp;
 pub use controller::{Mpc, MpcError, Plan, PlanStatus};
+/// The dense QP solver of [`QpSolver::DualActiveSet`], for reuse and for testing.
+pub mod das {
+    pub use super::dual_active_set::{
+        kkt_residuals, solve, solve_from, DasSolution, DasStatus, KktResiduals, FEAS_TOL, KKT_TOL,
+    };
+}
 pub use obstacle::Obstacle;
 pub use settings::{MpcSettings, QpSolver, SqpMode};

@@ -19,6 +19,8 @@ pub enum QpSolver {
     Clarabel,
     /// The QP condensed onto the blocked input increments and the slack, by a dense dual
     /// active-set method (Goldfarb–Idnani): exact, and about as many steps as active rows.
+    /// A solve that hits its step limit, reports infeasibility or fails the KKT check is
+    /// re-solved by Clarabel in the same step (`Plan::qp_resolves`). The default.
     DualActiveSet,
 }
 
@@ -52,13 +54,13 @@ pub struct MpcSettings {
     pub sqp_tol: f64,
     /// Clarabel's iteration limit per QP.
     pub qp_max_iter: u32,
-    /// The QP solver.
+    /// The QP solver (default: the dual active-set method, with Clarabel as its safety net).
     pub qp_solver: QpSolver,
 }
 
 impl Default for MpcSettings {
     /// The paper's simulation (Table 1): Hp = Hc = 16, Hi = 2, Q = diag(0, 0.1, 1, 1, 5, 0),
-    /// R = S = I, λ = 10⁴.
+    /// R = S = I, λ = 10⁴; RTI, the dual active-set QP solver.
     fn default() -> Self {
         Self {
             hp: 16,
@@ -74,7 +76,7 @@ impl Default for MpcSettings {
             max_sqp_iterations: 20,
             sqp_tol: 1e-4,
             qp_max_iter: 100,
-            qp_solver: QpSolver::Clarabel,
+            qp_solver: QpSolver::DualActiveSet,
         }
     }
 }
