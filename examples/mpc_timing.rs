@@ -34,7 +34,7 @@ struct Input {
     hp: usize,
     hc: usize,
     hi: usize,
-    /// `"clarabel"` (default) or `"dual_active_set"`.
+    /// `"clarabel"` or `"dual_active_set"` (default).
     #[serde(default)]
     solver: String,
     cases: Vec<Case>,

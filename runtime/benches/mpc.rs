@@ -1,14 +1,15 @@
 //! One MPC step on the shipped set (Hp = 16 and 32, two obstacles in view), in real-time-
 //! iteration mode and converged, warm (the controller persists between steps, as in a loop),
-//! with each QP solver: Clarabel (sparse interior point, the default) and the dual active-set
-//! method on the condensed QP. Also the max over 200 consecutive RTI steps of each, printed,
-//! since criterion reports medians.
+//! with each QP solver: Clarabel (sparse interior point) and the dual active-set method on the
+//! condensed QP (the default). Also the max over 200 consecutive RTI steps of each, printed,
+//! since criterion reports medians, and what the active-set solver's warm start across steps
+//! saves (printed).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::path::PathBuf;
 use std::time::Instant;
-use tubesynth_runtime::{Mpc, MpcSettings, Obstacle, QpSolver, SqpMode, TubeSet};
+use tubesynth_runtime::{Mpc, MpcSettings, Obstacle, QpSolver, SqpMode, TubeSet, WarmStart};
 
 fn bench(c: &mut Criterion) {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../sets/gao2014.tube.ron");
@@ -45,6 +46,46 @@ fn bench(c: &mut Criterion) {
     }
     for (solver, tag) in solvers {
         closed_loop(&set, &xi, &obstacles, solver, tag);
+    }
+    warm_starts(&set, &xi, &obstacles);
+}
+
+/// What the active-set solver's start across steps saves: 200-step closed loops on f_d past
+/// the two obstacles at Hp = 16, 32 and 48, RTI and converged, cold, from the previous step's
+/// active set, and from it shifted one block. Prints the median and max step time and the mean
+/// active-set changes per step.
+fn warm_starts(set: &TubeSet, xi: &[f64; 6], obstacles: &[Obstacle]) {
+    for hp in [16, 32, 48] {
+        for mode in [SqpMode::RealTime, SqpMode::Converged] {
+            for warm in [WarmStart::Cold, WarmStart::Previous, WarmStart::Shifted] {
+                let settings = MpcSettings {
+                    hp,
+                    hc: hp,
+                    hi: if hp == 48 { 4 } else { 2 },
+                    mode,
+                    warm_start: warm,
+                    ..MpcSettings::default()
+                };
+                let mut mpc = Mpc::new(set.clone(), settings).expect("valid settings");
+                let (mut x, mut u) = (*xi, [0.0; 3]);
+                let (mut times, mut changes) = (Vec::new(), 0u64);
+                for _ in 0..200 {
+                    let t = Instant::now();
+                    let plan = mpc.step(&x, &u, obstacles, &[]).expect("a plan");
+                    times.push(t.elapsed().as_secs_f64() * 1e3);
+                    changes += u64::from(plan.qp_iterations);
+                    x = plan.states[1];
+                    u = plan.inputs[0];
+                }
+                times.sort_by(f64::total_cmp);
+                println!(
+                    "warm start {warm:?}, Hp = {hp}, {mode:?}: median {:.3} ms, max {:.3} ms, {:.1} active-set changes per step",
+                    times[100],
+                    times[199],
+                    changes as f64 / 200.0
+                );
+            }
+        }
     }
 }
 

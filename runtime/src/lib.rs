@@ -22,6 +22,8 @@ mod tube_set;
 
 pub use ancillary::AncillaryInput;
 pub use family::{MemberId, Schedule, ScheduledPlan, Scheduler, TubeFamily};
-pub use mpc::{Mpc, MpcError, MpcSettings, Obstacle, Plan, PlanStatus, QpSolver, SqpMode};
+pub use mpc::{
+    Mpc, MpcError, MpcSettings, Obstacle, Plan, PlanStatus, QpSolver, SqpMode, WarmStart,
+};
 pub use schema::{FileFormat, PolytopeFile, SchemaError, SchemaFile, TubeFile};
 pub use tube_set::TubeSet;

@@ -402,3 +402,58 @@ fn the_two_solvers_agree_on_random_situations() {
         "only {compared} of 40 cases converged on both"
     );
 }
+
+#[test]
+fn every_warm_start_reaches_the_same_plans() {
+    // a closed loop past two obstacles at Hp = 16 and 48: the start of the active-set solver
+    // across steps (cold, previous rows, rows shifted one block) changes the work, not the optimum
+    use tubesynth_runtime::WarmStart;
+    let set = set();
+    let obstacles = [
+        Obstacle {
+            s_o: 10.0,
+            y_o: 0.6,
+            a_o: 4.0,
+            b_o: 1.5,
+        },
+        Obstacle {
+            s_o: 25.0,
+            y_o: -0.6,
+            a_o: 4.0,
+            b_o: 1.5,
+        },
+    ];
+    for (hp, hi) in [(16, 2), (48, 4)] {
+        let run = |warm: WarmStart| {
+            let st = MpcSettings {
+                hp,
+                hc: hp,
+                hi,
+                warm_start: warm,
+                ..MpcSettings::default()
+            };
+            let mut mpc = Mpc::new(set.clone(), st).unwrap();
+            let (mut x, mut u) = (centre(&set), [0.0; 3]);
+            let mut plans = Vec::new();
+            for _ in 0..40 {
+                let p = mpc.step(&x, &u, &obstacles, &[]).unwrap();
+                assert_eq!(p.qp_resolves, 0, "{warm:?}: the safety net was needed");
+                x = p.states[1];
+                u = p.inputs[0];
+                plans.push(p);
+            }
+            plans
+        };
+        let cold = run(WarmStart::Cold);
+        for warm in [WarmStart::Previous, WarmStart::Shifted] {
+            for (k, (a, b)) in cold.iter().zip(run(warm)).enumerate() {
+                assert!(
+                    (a.cost - b.cost).abs() <= 1e-7 * (1.0 + a.cost.abs()),
+                    "Hp {hp}, {warm:?}, step {k}: {} against {}",
+                    b.cost,
+                    a.cost
+                );
+            }
+        }
+    }
+}

@@ -7,7 +7,7 @@ use super::dual_active_set::{self as das, DasStatus};
 use super::obstacle::Obstacle;
 use super::problem::{assemble, inputs, row_scales, simulate, Layout};
 use super::qp::{Qp, QpResult};
-use super::settings::{MpcSettings, QpSolver, SqpMode};
+use super::settings::{MpcSettings, QpSolver, SqpMode, WarmStart};
 use crate::model::{Input, State};
 use crate::tube_set::TubeSet;
 use nalgebra::DVector;
@@ -70,12 +70,52 @@ pub struct Mpc {
     scales: Vec<f64>,
     qp: Option<Qp>,
     previous: Option<Plan>,
-    /// The dual active-set solver's last active rows: the next solve starts from them.
+    /// The dual active-set solver's last active rows, and the number of obstacle rows per step
+    /// of the QP they belong to: the next solve starts from them.
     active_guess: Vec<usize>,
+    guess_obstacles: usize,
 }
 
 fn finite(xs: &[f64]) -> bool {
     xs.iter().all(|x| x.is_finite())
+}
+
+/// The condensed QP's rows `rows` (with `old_obs` obstacle rows per step) moved `shift` steps
+/// earlier onto a QP with `new_obs` obstacle rows per step. The rows are, in order: per step
+/// k = 1..Hp the state rows then the obstacle rows; per step k = 0..Hp−1 the input rows (2 per
+/// input); per block the rate rows (2 per input); ε ≥ 0. State, obstacle and input rows move
+/// by `shift` steps, rate rows by the whole blocks in it; rows that fall off the front are
+/// dropped. Obstacle rows are kept only when the obstacle count is unchanged (their order is
+/// then the same).
+fn shift_rows(
+    rows: &[usize],
+    lay: &Layout,
+    shift: (usize, usize),
+    old_obs: usize,
+    new_obs: usize,
+) -> Vec<usize> {
+    let (hp, nb, ns) = (lay.hp, lay.nb, lay.ns);
+    let (hi, blocks) = shift;
+    let (per_old, per_new) = (ns + old_obs, ns + new_obs);
+    let (inputs_old, inputs_new) = (hp * per_old, hp * per_new);
+    let (rates_old, rates_new) = (inputs_old + 6 * hp, inputs_new + 6 * hp);
+    rows.iter()
+        .filter_map(|&r| {
+            if r < inputs_old {
+                let (k, i) = (r / per_old, r % per_old);
+                let keep = k >= hi && (i < ns || old_obs == new_obs);
+                keep.then(|| (k - hi) * per_new + i)
+            } else if r < rates_old {
+                let (k, i) = ((r - inputs_old) / 6, (r - inputs_old) % 6);
+                (k >= hi).then(|| inputs_new + 6 * (k - hi) + i)
+            } else if r < rates_old + 6 * nb {
+                let (j, i) = ((r - rates_old) / 6, (r - rates_old) % 6);
+                (j >= blocks).then(|| rates_new + 6 * (j - blocks) + i)
+            } else {
+                Some(rates_new + 6 * nb)
+            }
+        })
+        .collect()
 }
 
 /// The sparse multiple-shooting QP at the iterate (inputs `u`, trajectory `traj`) by
@@ -113,6 +153,7 @@ impl Mpc {
             qp: None,
             previous: None,
             active_guess: Vec::new(),
+            guess_obstacles: 0,
         })
     }
 
@@ -187,6 +228,21 @@ impl Mpc {
         let xi0 = State::from_column_slice(xi0);
         let u_prev = Input::from_column_slice(u_prev);
         let obstacles = self.in_view(&xi0, obstacles);
+        let n_obs = obstacles.len().min(self.layout.no);
+        let mut guess = match self.settings.warm_start {
+            WarmStart::Cold => Vec::new(),
+            WarmStart::Previous if n_obs == self.guess_obstacles => self.active_guess.clone(),
+            WarmStart::Previous => Vec::new(),
+            // one block: measured, fewer active-set changes than a shift by one step, though a
+            // loop that re-plans every step has moved by one step (docs/performance.md)
+            WarmStart::Shifted => shift_rows(
+                &self.active_guess,
+                &self.layout,
+                (self.settings.hi, 1),
+                self.guess_obstacles,
+                n_obs,
+            ),
+        };
         let (st, lay) = (&self.settings, &self.layout);
         let mut z = self.initial_guess(&u_prev);
         let iterations = match st.mode {
@@ -220,19 +276,12 @@ impl Mpc {
                     );
                     // each row enters at most a few times; far above what a solve needs
                     let limit = 4 * (c.d.len() as u32 + lay.nz as u32);
-                    let s = das::solve_from(
-                        &c.h,
-                        &c.g,
-                        &c.ct,
-                        &c.d,
-                        Some(&c.support),
-                        &self.active_guess,
-                        limit,
-                    );
+                    let s =
+                        das::solve_from(&c.h, &c.g, &c.ct, &c.d, Some(&c.support), &guess, limit);
                     let accepted = s.status == DasStatus::Solved
                         && das::kkt_residuals(&c.h, &c.g, &c.ct, &c.d, &s).worst() <= das::KKT_TOL;
                     if accepted {
-                        self.active_guess = s.active.iter().map(|a| a.0).collect();
+                        guess = s.active.iter().map(|a| a.0).collect();
                         Ok(QpResult {
                             z: Some(CondensedQp::to_layout(&s.x)),
                             status: "Solved".into(),
@@ -241,7 +290,7 @@ impl Mpc {
                     } else {
                         // the safety net: the same subproblem by Clarabel, in this step
                         qp_resolves += 1;
-                        self.active_guess.clear();
+                        guess.clear();
                         clarabel(
                             &mut self.qp,
                             (&self.set, st, lay, &self.scales),
@@ -283,6 +332,9 @@ impl Mpc {
                 break;
             }
         }
+        self.active_guess = guess;
+        self.guess_obstacles = n_obs;
+        let (st, lay) = (&self.settings, &self.layout);
         let u = inputs(st, lay, &z, &u_prev);
         let traj = simulate(&self.set.model, &xi0, &u, preview);
         let slack = z[lay.eps()].max(0.0);

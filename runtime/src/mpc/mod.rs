@@ -31,4 +31,4 @@ pub mod das {
     };
 }
 pub use obstacle::Obstacle;
-pub use settings::{MpcSettings, QpSolver, SqpMode};
+pub use settings::{MpcSettings, QpSolver, SqpMode, WarmStart};

@@ -11,6 +11,20 @@ pub enum SqpMode {
     Converged,
 }
 
+/// Where the active-set solver starts at the first SQP iteration of a step (later iterations
+/// of the same step always start from the one before).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WarmStart {
+    /// From no active row.
+    Cold,
+    /// From the previous step's final active set, row for row.
+    Previous,
+    /// From the previous step's final active set shifted one block (Hi steps) earlier: a row
+    /// of step k becomes the same row of step k − Hi, a rate row of block j that of block
+    /// j − 1; rows that fall off the front are dropped.
+    Shifted,
+}
+
 /// How each SQP subproblem is solved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum QpSolver {
@@ -56,6 +70,8 @@ pub struct MpcSettings {
     pub qp_max_iter: u32,
     /// The QP solver (default: the dual active-set method, with Clarabel as its safety net).
     pub qp_solver: QpSolver,
+    /// The active-set solver's start across steps.
+    pub warm_start: WarmStart,
 }
 
 impl Default for MpcSettings {
@@ -77,6 +93,7 @@ impl Default for MpcSettings {
             sqp_tol: 1e-4,
             qp_max_iter: 100,
             qp_solver: QpSolver::DualActiveSet,
+            warm_start: WarmStart::Shifted,
         }
     }
 }
