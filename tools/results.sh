@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Run every shipped scenario (docs/results.md) into out/<scenario>/ and copy the figures that
-# docs/results.md and docs/families.md show into docs/figures/results/. Takes about 4 min on a
-# 2-core machine, 2.5 of them for the two 10-trial speed sweeps.
+# docs/results.md and docs/families.md show into docs/figures/results/. Takes about 1.5 min on
+# a 2-core machine, most of it for §7.1 and the Pacejka speed sweep.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
