@@ -37,7 +37,7 @@ pub struct CondensedQp {
     pub ct: DMatrix<f64>,
     /// Right-hand sides.
     pub d: DVector<f64>,
-    /// Row i touches only y_0 … y_{support[i]−1}.
+    /// Row i touches only `y_0 … y_{support[i]−1}`.
     pub support: Vec<usize>,
 }
 

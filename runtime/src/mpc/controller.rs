@@ -1,8 +1,6 @@
 //! The MPC controller: one call per re-plan, returning a plan (never panicking on a failed QP).
 
 use super::condensed::{condense, CondensedQp};
-#[cfg(doc)]
-use super::das;
 use super::dual_active_set::{self as das, DasStatus};
 use super::obstacle::Obstacle;
 use super::problem::{assemble, inputs, row_scales, simulate, Layout};

@@ -432,7 +432,7 @@ pub fn solve(
 }
 
 /// As [`solve`], with two aids. `support[i]`, if given, says that row i touches only the
-/// variables 0..support[i] (zeros beyond are then never read). `guess` is a set of rows to
+/// variables `0..support[i]` (zeros beyond are then never read). `guess` is a set of rows to
 /// start from as active (e.g. the previous SQP iteration's active set); a wrong guess costs
 /// time, never the result: the start is turned into a valid state of the method (or abandoned
 /// for the cold one) before it proceeds.

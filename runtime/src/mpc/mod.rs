@@ -1,6 +1,10 @@
 //! The nominal NMPC (37) of the paper on the tightened sets of a tube set file, solved by
-//! sequential quadratic programming with Clarabel (SPEC §11).
+//! sequential quadratic programming (SPEC §11). Each QP is solved, by default, condensed onto
+//! the input increments by a dual active-set method ([`QpSolver::DualActiveSet`], checked
+//! against its KKT conditions, with Clarabel on the sparse form below as its safety net in the
+//! same step), or by Clarabel alone ([`QpSolver::Clarabel`]).
 //!
+//! The sparse form:
 //! Decision variables are the blocked input increments Δv_j (Δu held constant over blocks of
 //! Hi steps, zero from Hc on), one slack ε ≥ 0 and the predicted states x_1 … x_Hp (multiple
 //! shooting: 25 + 96 variables for the paper's Hp = Hc = 16, Hi = 2). Each SQP iteration
