@@ -11,6 +11,7 @@
 #![warn(missing_docs)]
 
 pub mod cli;
+pub mod export;
 pub mod family;
 pub mod io;
 pub mod plot;

@@ -20,7 +20,7 @@ pub mod mpc;
 pub mod schema;
 mod tube_set;
 
-pub use ancillary::AncillaryInput;
+pub use ancillary::{AncillaryInput, CLIP_TOLERANCE};
 pub use family::{MemberId, Schedule, ScheduledPlan, Scheduler, TubeFamily};
 pub use mpc::{
     Mpc, MpcError, MpcSettings, Obstacle, Plan, PlanStatus, QpSolver, SqpMode, WarmStart,

@@ -5,6 +5,7 @@
 //! leaves a partial file.
 
 mod error;
+mod export;
 mod family;
 mod model;
 mod mrpi;
@@ -49,6 +50,8 @@ pub enum Command {
     Family(family::FamilyArgs),
     /// Closed-loop runs of a scenario: Pacejka (or model) plant, robust and nominal MPC.
     Simulate(simulate::SimulateArgs),
+    /// A verified set file for another controller: a self-contained C99 header.
+    Export(export::ExportArgs),
 }
 
 /// Run a parsed command line, writing human output to `out`.
@@ -64,6 +67,7 @@ pub fn run(cli: Cli, out: &mut dyn std::io::Write) -> Result<(), CliError> {
         Some(Command::Tune(args)) => tune::run(args, out).map(|_| ()),
         Some(Command::Family(args)) => family::run(args, out).map(|_| ()),
         Some(Command::Simulate(args)) => simulate::run(args, out).map(|_| ()),
+        Some(Command::Export(args)) => export::run(args, out),
     }
 }
 
