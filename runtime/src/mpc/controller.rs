@@ -215,17 +215,7 @@ impl Mpc {
         preview: &[f64],
     ) -> Result<Plan, MpcError> {
         let started = Instant::now();
-        if !finite(xi0) || !finite(u_prev) || !finite(preview) {
-            return Err(MpcError::Input(
-                "state, previous input and preview must be finite".into(),
-            ));
-        }
-        if let Some(o) = obstacles.iter().find(|o| !o.is_valid()) {
-            return Err(MpcError::Input(format!("invalid obstacle {o:?}")));
-        }
-        let xi0 = State::from_column_slice(xi0);
-        let u_prev = Input::from_column_slice(u_prev);
-        let obstacles = self.in_view(&xi0, obstacles);
+        let (xi0, u_prev, obstacles) = self.checked(xi0, u_prev, obstacles, preview)?;
         let n_obs = obstacles.len().min(self.layout.no);
         let mut guess = match self.settings.warm_start {
             WarmStart::Cold => Vec::new(),
@@ -361,17 +351,7 @@ impl Mpc {
         obstacles: &[Obstacle],
         preview: &[f64],
     ) -> Result<CondensedQp, MpcError> {
-        if !finite(xi0) || !finite(u_prev) || !finite(preview) {
-            return Err(MpcError::Input(
-                "state, previous input and preview must be finite".into(),
-            ));
-        }
-        if let Some(o) = obstacles.iter().find(|o| !o.is_valid()) {
-            return Err(MpcError::Input(format!("invalid obstacle {o:?}")));
-        }
-        let xi0 = State::from_column_slice(xi0);
-        let u_prev = Input::from_column_slice(u_prev);
-        let obstacles = self.in_view(&xi0, obstacles);
+        let (xi0, u_prev, obstacles) = self.checked(xi0, u_prev, obstacles, preview)?;
         let (st, lay) = (&self.settings, &self.layout);
         let z = self.initial_guess(&u_prev);
         let u = inputs(st, lay, &z, &u_prev);
@@ -386,6 +366,28 @@ impl Mpc {
             &u_prev,
             &obstacles,
         ))
+    }
+
+    /// A step's arguments, checked (finite, valid obstacles), as the model's types, with the
+    /// obstacles in view.
+    fn checked(
+        &self,
+        xi0: &[f64; 6],
+        u_prev: &[f64; 3],
+        obstacles: &[Obstacle],
+        preview: &[f64],
+    ) -> Result<(State, Input, Vec<Obstacle>), MpcError> {
+        if !finite(xi0) || !finite(u_prev) || !finite(preview) {
+            return Err(MpcError::Input(
+                "state, previous input and preview must be finite".into(),
+            ));
+        }
+        if let Some(o) = obstacles.iter().find(|o| !o.is_valid()) {
+            return Err(MpcError::Input(format!("invalid obstacle {o:?}")));
+        }
+        let xi0 = State::from_column_slice(xi0);
+        let obstacles = self.in_view(&xi0, obstacles);
+        Ok((xi0, Input::from_column_slice(u_prev), obstacles))
     }
 
     /// The obstacles the QP has slots for: the nearest ones not yet passed.
