@@ -409,6 +409,7 @@ impl Context {
             }
             // e ∈ Z, when a re-plan from ξ̄ already had to find out (the LP is the costly part)
             let mut known_in_tube = None;
+            let mut reanchored = false;
             if k % sc.replan_every == 0 {
                 let mut start = match (controller.has_tube(), sc.replan_from, &plan) {
                     (true, ReplanFrom::Nominal, Some(p)) => {
@@ -417,7 +418,7 @@ impl Context {
                             known_in_tube = Some(true);
                             xi_bar
                         } else {
-                            r.reanchors += 1;
+                            reanchored = true;
                             guaranteed = applies; // e = 0 again
                             xi
                         }
@@ -455,6 +456,8 @@ impl Context {
                 // without a member nothing is guaranteed until one is entered
                 no_member = re.no_member;
                 if let Some(p) = re.plan {
+                    // a re-anchoring happened only if a plan from ξ replaced the one in effect
+                    r.reanchors += usize::from(reanchored);
                     r.solve_ms.push(p.solve_time.as_secs_f64() * 1e3);
                     r.qp_resolves += p.qp_resolves as usize;
                     if matches!(p.status, PlanStatus::Fallback(_)) {
