@@ -11,6 +11,12 @@
 //! Prints one JSON line per case:
 //! `{"name", "median_s", "max_s", "built_median_s", "warm_median_s", "cost", "slack", "status", "qp_iterations",
 //!   "sqp_iterations", "inputs": [[3] × Hp], "states": [[6] × (Hp+1)]}`.
+//!
+//! `mpc_timing --closed-loop SET [--steps N] [--seed S] [--print-first-plan]` runs instead the
+//! closed loop of `examples/c/controller.c` through the Rust API: the same settings, obstacles,
+//! disturbance sequence and arithmetic, and the same output lines, so that the C ABI's
+//! per-step time can be compared with the Rust API's (docs/export.md) and the final states
+//! compared digit for digit.
 
 use serde::Deserialize;
 use std::time::Instant;
@@ -50,6 +56,9 @@ fn main() {
 
 fn run() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
+    if args.get(1).is_some_and(|a| a == "--closed-loop") {
+        return closed_loop(&args[2..]);
+    }
     let path = args
         .get(1)
         .ok_or("usage: mpc_timing INPUT.json [--reps R]")?;
@@ -134,5 +143,120 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         });
         println!("{out}");
     }
+    Ok(())
+}
+
+/// splitmix64, as in `examples/c/controller.c`.
+fn next_u64(state: &mut u64) -> u64 {
+    *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// Uniform in [−1, 1).
+fn next_unit(state: &mut u64) -> f64 {
+    (next_u64(state) >> 11) as f64 * (1.0 / 9_007_199_254_740_992.0) * 2.0 - 1.0
+}
+
+/// The loop of `examples/c/controller.c`, operation for operation.
+fn closed_loop(args: &[String]) -> Result<(), Box<dyn std::error::Error>> {
+    let usage = "usage: mpc_timing --closed-loop SET [--steps N] [--seed S] [--print-first-plan]";
+    let value = |flag: &str| {
+        args.iter()
+            .position(|a| a == flag)
+            .and_then(|i| args.get(i + 1))
+    };
+    let path = args.first().filter(|a| !a.starts_with("--")).ok_or(usage)?;
+    let steps: usize = value("--steps").map_or(Ok(100), |s| s.parse())?;
+    let mut rng: u64 = value("--seed").map_or(Ok(2014), |s| s.parse())?;
+    let print_first_plan = args.iter().any(|a| a == "--print-first-plan");
+    if steps == 0 {
+        return Err(usage.into());
+    }
+    let set = TubeSet::load(std::path::Path::new(path))?;
+    let g = &set.file().disturbance.generators;
+    let m = g.first().map_or(0, Vec::len);
+    let h = set.file().tube.h.clone();
+    let settings = MpcSettings {
+        hp: 32,
+        hc: 32,
+        ..MpcSettings::default()
+    };
+    let hp = settings.hp;
+    let mut mpc = Mpc::new(set.clone(), settings)?;
+    let obstacles = [
+        Obstacle {
+            s_o: 25.0,
+            y_o: 0.5,
+            a_o: 4.0,
+            b_o: 1.5,
+        },
+        Obstacle {
+            s_o: 70.0,
+            y_o: -0.5,
+            a_o: 4.0,
+            b_o: 1.5,
+        },
+    ];
+    let mut xi = [0.0, set.v_nominal(), 0.0, 0.0, 0.2, 0.0];
+    let mut xi_bar = xi;
+    let mut u_prev = [0.0; 3];
+    let (mut fallbacks, mut slack_steps, mut clipped_steps, mut in_outer) = (0, 0, 0, 0);
+    let mut max_abs_ey = 0.0f64;
+    let mut times = Vec::with_capacity(steps);
+    for k in 0..steps {
+        let t = Instant::now();
+        let plan = mpc.step(&xi_bar, &u_prev, &obstacles, &[])?;
+        times.push(t.elapsed().as_secs_f64());
+        if k == 0 && print_first_plan {
+            let line: Vec<String> = plan
+                .inputs
+                .concat()
+                .iter()
+                .map(|x| format!("{x:e}"))
+                .collect();
+            println!("first_plan {}", line.join(" "));
+        }
+        fallbacks += usize::from(matches!(
+            plan.status,
+            tubesynth_runtime::PlanStatus::Fallback(_)
+        ));
+        slack_steps += usize::from(plan.slack > 0.0);
+        let a = set.ancillary(&plan.inputs[0], &xi, &xi_bar);
+        clipped_steps += usize::from(a.clipped.iter().any(|&c| c));
+        let next = set.model().step(&xi.into(), &a.u.into(), 0.0);
+        let c: Vec<f64> = (0..m).map(|_| next_unit(&mut rng)).collect();
+        for r in 0..6 {
+            let mut w = 0.0;
+            for q in 0..m {
+                w += g[r][q] * c[q];
+            }
+            xi[r] = next[r] + w;
+            xi_bar[r] = plan.states[1][r];
+        }
+        u_prev = plan.inputs[0];
+        let inside = h.a.iter().zip(&h.b).all(|(row, b)| {
+            let mut s = 0.0;
+            for q in 0..6 {
+                s += row[q] * (xi[q] - xi_bar[q]);
+            }
+            s <= b + 1e-9
+        });
+        in_outer += usize::from(inside);
+        max_abs_ey = max_abs_ey.max(xi[4].abs());
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "mpc_timing: {steps} steps (Hp {hp}), {fallbacks} fallbacks, {slack_steps} with slack, \
+         {clipped_steps} clipped, e in Z's outer bound {in_outer}/{steps}, max |e_y| {max_abs_ey:.3} m, \
+         s {:.2} m; step median {:.4} ms, max {:.4} ms",
+        xi[5],
+        1e3 * times[steps / 2],
+        1e3 * times[steps - 1]
+    );
+    let fin: Vec<String> = xi.iter().map(|x| format!("{x:e}")).collect();
+    println!("final_xi {}", fin.join(" "));
     Ok(())
 }

@@ -181,3 +181,62 @@ fn a_tampered_set_is_not_exported() {
     assert_ne!(code, Some(0));
     assert!(err.contains("not an upper-case C identifier"), "{err}");
 }
+
+#[test]
+fn the_header_only_example_builds_as_c99_and_cpp17_and_reports_its_cases() {
+    let dir = temp_dir("export-header-only");
+    let set_path = repo("sets/gao2014.tube.ron");
+    let (code, out, err) = tubesynth_in(
+        &dir,
+        &[
+            "export",
+            set_path.to_str().unwrap(),
+            "--to",
+            "c",
+            "--prefix",
+            "TUBE",
+            "-o",
+            "tube_set.h",
+        ],
+    );
+    assert_eq!(code, Some(0), "{out}\n{err}");
+    let include = format!("-I{}", dir.display());
+    let src = repo("examples/c/header_only.c");
+    let strict = ["-Wall", "-Wextra", "-Werror", "-pedantic", include.as_str()];
+    let c_flags: Vec<&str> = ["-std=c99"].iter().chain(&strict).copied().collect();
+    let cpp_flags: Vec<&str> = ["-x", "c++", "-std=c++17"]
+        .iter()
+        .chain(&strict)
+        .copied()
+        .collect();
+    let c_out = compile_and_run(&dir, "cc", &c_flags, &src);
+    let cpp_out = compile_and_run(&dir, "c++", &cpp_flags, &src);
+    assert_eq!(c_out, cpp_out);
+    let line = |start: &str| {
+        c_out
+            .lines()
+            .find(|l| l.starts_with(start))
+            .unwrap_or_else(|| panic!("no {start:?} line in\n{c_out}"))
+            .to_string()
+    };
+    assert!(
+        line("gao2014 tube").contains("12 tightened state rows"),
+        "{c_out}"
+    );
+    let small = line("small error");
+    assert!(
+        small.contains("clipped 0, xi_bar in tightened set 1, e in Z's outer bound 1"),
+        "{small}"
+    );
+    let large = line("large lateral error");
+    assert!(
+        large.contains("clipped 2,") && large.ends_with("outer bound 0"),
+        "{large}"
+    );
+    let out_of_set = line("nominal outside the set");
+    assert!(out_of_set.contains("tightened set 0"), "{out_of_set}");
+    assert!(
+        line("linear error loop").ends_with("throughout 1"),
+        "{c_out}"
+    );
+}

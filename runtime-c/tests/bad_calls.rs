@@ -1,0 +1,424 @@
+//! The error paths of the C ABI, called as C would call them: a missing file, a tampered set,
+//! NaN, NULL handles and buffers, short buffers, bad settings and obstacles. Each must return
+//! its code with a message naming the cause, and write nothing.
+
+mod common;
+
+use common::repo;
+use std::ffi::{c_char, CStr, CString};
+use std::ptr::{null, null_mut};
+use tubesynth_runtime_c::error::*;
+use tubesynth_runtime_c::mpc::*;
+use tubesynth_runtime_c::set::*;
+use tubesynth_runtime_c::{TsrError, TsrMpcSettings, TsrObstacle, TsrPlan, TsrSetInfo};
+
+fn new_error() -> TsrError {
+    TsrError {
+        code: -1,
+        message: [0; TSR_ERROR_MESSAGE_LEN],
+    }
+}
+
+fn message(e: &TsrError) -> String {
+    unsafe { CStr::from_ptr(e.message.as_ptr()) }
+        .to_str()
+        .unwrap()
+        .to_string()
+}
+
+fn load(path: &std::path::Path) -> (*mut TsrSet, TsrError) {
+    let c = CString::new(path.to_str().unwrap()).unwrap();
+    let mut e = new_error();
+    let set = unsafe { tsr_set_load(c.as_ptr(), &mut e) };
+    (set, e)
+}
+
+fn good_set() -> *mut TsrSet {
+    let (set, e) = load(&repo("sets/gao2014.tube.ron"));
+    assert!(!set.is_null(), "{}", message(&e));
+    assert_eq!(e.code, TSR_OK);
+    assert_eq!(message(&e), "");
+    set
+}
+
+fn empty_plan(inputs: &mut [f64], states: &mut [f64]) -> TsrPlan {
+    TsrPlan {
+        inputs: inputs.as_mut_ptr(),
+        inputs_len: inputs.len(),
+        states: states.as_mut_ptr(),
+        states_len: states.len(),
+        hp: 0,
+        slack: -1.0,
+        cost: 0.0,
+        solve_time_s: 0.0,
+        status: -1,
+        qp_iterations: 0,
+        sqp_iterations: 0,
+        qp_resolves: 0,
+        reason: [0; TSR_REASON_LEN],
+    }
+}
+
+#[test]
+fn a_missing_file_is_an_io_error_naming_it() {
+    let (set, e) = load(&repo("sets/no-such.tube.ron"));
+    assert!(set.is_null());
+    assert_eq!(e.code, TSR_ERR_IO);
+    assert!(message(&e).contains("no-such.tube.ron"), "{}", message(&e));
+    // err may be NULL
+    let c = CString::new("nowhere.tube.ron").unwrap();
+    assert!(unsafe { tsr_set_load(c.as_ptr(), null_mut()) }.is_null());
+    let mut e = new_error();
+    assert!(unsafe { tsr_set_load(null(), &mut e) }.is_null());
+    assert_eq!(e.code, TSR_ERR_NULL);
+}
+
+#[test]
+fn a_tampered_set_is_refused_with_the_check_that_failed() {
+    let text = std::fs::read_to_string(repo("sets/gao2014.tube.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let y = v["tube"]["y_z"].as_f64().unwrap();
+    v["tube"]["y_z"] = serde_json::json!(y * 0.5);
+    let dir = common::temp_dir("tampered");
+    let path = dir.join("bad.tube.json");
+    std::fs::write(&path, v.to_string()).unwrap();
+    let (set, e) = load(&path);
+    assert!(set.is_null());
+    assert_eq!(e.code, TSR_ERR_SET);
+    let m = message(&e);
+    assert!(m.contains("y_z"), "{m}");
+    assert!(!m.contains('\n'), "one line: {m}");
+    // and a file that is not a set at all
+    std::fs::write(dir.join("junk.tube.json"), "{ not json").unwrap();
+    let (set, e) = load(&dir.join("junk.tube.json"));
+    assert!(set.is_null());
+    assert_eq!(e.code, TSR_ERR_SET);
+}
+
+#[test]
+fn null_handles_and_buffers_are_refused_and_free_of_null_is_a_no_op() {
+    unsafe {
+        tsr_set_free(null_mut());
+        tsr_mpc_free(null_mut());
+        let mut e = new_error();
+        let mut info = TsrSetInfo::default();
+        assert_eq!(tsr_set_info_get(null(), &mut info, &mut e), TSR_ERR_NULL);
+        assert!(message(&e).contains("set"), "{}", message(&e));
+        assert!(tsr_mpc_new(null(), null(), &mut e).is_null());
+        assert_eq!(e.code, TSR_ERR_NULL);
+        let set = good_set();
+        assert_eq!(tsr_set_info_get(set, null_mut(), &mut e), TSR_ERR_NULL);
+        let mut u = [7.0; 3];
+        let xi = [0.0, 13.9, 0.0, 0.0, 0.0, 0.0];
+        let code = tsr_ancillary(
+            set,
+            null(),
+            xi.as_ptr(),
+            xi.as_ptr(),
+            u.as_mut_ptr(),
+            null_mut(),
+            &mut e,
+        );
+        assert_eq!(code, TSR_ERR_NULL);
+        assert!(message(&e).contains("u_bar"), "{}", message(&e));
+        assert_eq!(u, [7.0; 3], "nothing written");
+        let mut hp = 0usize;
+        assert_eq!(tsr_mpc_horizon(null(), &mut hp, &mut e), TSR_ERR_NULL);
+        let mut plan = empty_plan(&mut [0.0; 48], &mut [0.0; 102]);
+        let code = tsr_mpc_step(
+            null_mut(),
+            xi.as_ptr(),
+            [0.0; 3].as_ptr(),
+            null(),
+            0,
+            null(),
+            0,
+            &mut plan,
+            &mut e,
+        );
+        assert_eq!(code, TSR_ERR_NULL);
+        assert_eq!(tsr_mpc_reset(null_mut(), &mut e), TSR_ERR_NULL);
+        let mpc = tsr_mpc_new(set, null(), &mut e);
+        assert!(!mpc.is_null(), "{}", message(&e));
+        tsr_set_free(set); // the controller keeps its own copy
+                           // obstacles announced but not passed
+        let code = tsr_mpc_step(
+            mpc,
+            xi.as_ptr(),
+            [0.0; 3].as_ptr(),
+            null(),
+            2,
+            null(),
+            0,
+            &mut plan,
+            &mut e,
+        );
+        assert_eq!(code, TSR_ERR_NULL);
+        assert!(message(&e).contains("obs"), "{}", message(&e));
+        let code = tsr_mpc_step(
+            mpc,
+            xi.as_ptr(),
+            [0.0; 3].as_ptr(),
+            null(),
+            0,
+            null(),
+            0,
+            null_mut(),
+            &mut e,
+        );
+        assert_eq!(code, TSR_ERR_NULL);
+        // with everything in place the step runs, even with err NULL
+        let code = tsr_mpc_step(
+            mpc,
+            xi.as_ptr(),
+            [0.0; 3].as_ptr(),
+            null(),
+            0,
+            null(),
+            0,
+            &mut plan,
+            null_mut(),
+        );
+        assert_eq!(code, TSR_OK);
+        assert_eq!((plan.hp, plan.status), (16, TSR_PLAN_RTI));
+        tsr_mpc_free(mpc);
+    }
+}
+
+#[test]
+fn nan_and_infinity_are_refused_naming_the_element() {
+    unsafe {
+        let set = good_set();
+        let mut e = new_error();
+        let mpc = tsr_mpc_new(set, null(), &mut e);
+        let mut inputs = [5.0; 48];
+        let mut states = [5.0; 102];
+        let mut plan = empty_plan(&mut inputs, &mut states);
+        let mut xi = [0.0, 13.9, 0.0, 0.0, 0.0, 0.0];
+        xi[3] = f64::NAN;
+        let code = tsr_mpc_step(
+            mpc,
+            xi.as_ptr(),
+            [0.0; 3].as_ptr(),
+            null(),
+            0,
+            null(),
+            0,
+            &mut plan,
+            &mut e,
+        );
+        assert_eq!(code, TSR_ERR_NOT_FINITE);
+        assert!(message(&e).contains("xi0[3]"), "{}", message(&e));
+        xi[3] = 0.0;
+        let obs = [TsrObstacle {
+            s_o: 30.0,
+            y_o: f64::INFINITY,
+            a_o: 4.0,
+            b_o: 1.5,
+        }];
+        let code = tsr_mpc_step(
+            mpc,
+            xi.as_ptr(),
+            [0.0; 3].as_ptr(),
+            obs.as_ptr(),
+            1,
+            null(),
+            0,
+            &mut plan,
+            &mut e,
+        );
+        assert_eq!(code, TSR_ERR_NOT_FINITE);
+        assert!(message(&e).contains("obs[0]"), "{}", message(&e));
+        let preview = [0.0, f64::NAN];
+        let code = tsr_mpc_step(
+            mpc,
+            xi.as_ptr(),
+            [0.0; 3].as_ptr(),
+            null(),
+            0,
+            preview.as_ptr(),
+            2,
+            &mut plan,
+            &mut e,
+        );
+        assert_eq!(code, TSR_ERR_NOT_FINITE);
+        assert!(message(&e).contains("preview[1]"), "{}", message(&e));
+        let mut next = [9.0; 6];
+        let code = tsr_set_step_model(
+            set,
+            xi.as_ptr(),
+            [0.0; 3].as_ptr(),
+            f64::NAN,
+            next.as_mut_ptr(),
+            &mut e,
+        );
+        assert_eq!(code, TSR_ERR_NOT_FINITE);
+        assert_eq!(next, [9.0; 6]);
+        let mut inside = -1;
+        let code = tsr_set_in_tightened_state(set, xi.as_ptr(), -1.0, &mut inside, &mut e);
+        assert_eq!((code, inside), (TSR_ERR_INPUT, -1));
+        assert_eq!((inputs[0], states[0]), (5.0, 5.0), "nothing written");
+        // a bad obstacle is the runtime's own input error
+        let obs = [TsrObstacle {
+            s_o: 30.0,
+            y_o: 0.0,
+            a_o: 0.0,
+            b_o: 1.5,
+        }];
+        let code = tsr_mpc_step(
+            mpc,
+            xi.as_ptr(),
+            [0.0; 3].as_ptr(),
+            obs.as_ptr(),
+            1,
+            null(),
+            0,
+            &mut plan,
+            &mut e,
+        );
+        assert_eq!(code, TSR_ERR_INPUT, "{}", message(&e));
+        tsr_mpc_free(mpc);
+        tsr_set_free(set);
+    }
+}
+
+#[test]
+fn short_buffers_are_refused_before_anything_is_written() {
+    unsafe {
+        let set = good_set();
+        let mut e = new_error();
+        let mut k = [3.0; 17];
+        assert_eq!(
+            tsr_set_k(set, k.as_mut_ptr(), k.len(), &mut e),
+            TSR_ERR_SIZE
+        );
+        assert!(message(&e).contains("18"), "{}", message(&e));
+        assert_eq!(k, [3.0; 17]);
+        let mut info = TsrSetInfo::default();
+        assert_eq!(tsr_set_info_get(set, &mut info, &mut e), TSR_OK);
+        let n = info.n_state_rows;
+        let (mut a, mut b) = (vec![1.0; 6 * n], vec![1.0; n - 1]);
+        let code = tsr_set_state_rows(
+            set,
+            a.as_mut_ptr(),
+            a.len(),
+            b.as_mut_ptr(),
+            b.len(),
+            &mut e,
+        );
+        assert_eq!(code, TSR_ERR_SIZE);
+        assert!(a.iter().all(|&x| x == 1.0), "a untouched when b is short");
+        let mut name = [0 as c_char; 4];
+        let code = tsr_set_vehicle_name(set, name.as_mut_ptr(), name.len(), &mut e);
+        assert_eq!(code, TSR_ERR_SIZE, "gao2014 needs 8 bytes");
+        let mpc = tsr_mpc_new(set, null(), &mut e);
+        let mut inputs = [5.0; 47];
+        let mut states = [5.0; 102];
+        let mut plan = empty_plan(&mut inputs, &mut states);
+        let xi = [0.0, 13.9, 0.0, 0.0, 0.0, 0.0];
+        let code = tsr_mpc_step(
+            mpc,
+            xi.as_ptr(),
+            [0.0; 3].as_ptr(),
+            null(),
+            0,
+            null(),
+            0,
+            &mut plan,
+            &mut e,
+        );
+        assert_eq!(code, TSR_ERR_SIZE);
+        assert!(message(&e).contains("out->inputs"), "{}", message(&e));
+        assert!(inputs.iter().chain(&states).all(|&x| x == 5.0));
+        // states may be left out, but not given short
+        let mut inputs = [0.0; 48];
+        let mut plan = empty_plan(&mut inputs, &mut states[..101]);
+        let code = tsr_mpc_step(
+            mpc,
+            xi.as_ptr(),
+            [0.0; 3].as_ptr(),
+            null(),
+            0,
+            null(),
+            0,
+            &mut plan,
+            &mut e,
+        );
+        assert_eq!(code, TSR_ERR_SIZE);
+        plan.states = null_mut();
+        plan.states_len = 0;
+        let code = tsr_mpc_step(
+            mpc,
+            xi.as_ptr(),
+            [0.0; 3].as_ptr(),
+            null(),
+            0,
+            null(),
+            0,
+            &mut plan,
+            &mut e,
+        );
+        assert_eq!(code, TSR_OK, "{}", message(&e));
+        let code = tsr_mpc_step(
+            mpc,
+            xi.as_ptr(),
+            [0.0; 3].as_ptr(),
+            null(),
+            1 << 40,
+            null(),
+            0,
+            &mut plan,
+            &mut e,
+        );
+        assert_eq!(code, TSR_ERR_SIZE);
+        tsr_mpc_free(mpc);
+        tsr_set_free(set);
+    }
+}
+
+#[test]
+fn bad_settings_are_refused_with_the_field() {
+    unsafe {
+        let set = good_set();
+        let mut e = new_error();
+        let mut s: TsrMpcSettings = std::mem::zeroed();
+        assert_eq!(tsr_mpc_settings_preset(7, &mut s, &mut e), TSR_ERR_SETTINGS);
+        assert_eq!(
+            tsr_mpc_settings_preset(TSR_PRESET_TABLE2, &mut s, &mut e),
+            TSR_OK
+        );
+        assert_eq!((s.hp, s.hc, s.hi), (12, 8, 2));
+        let base = s;
+        s.mode = 5;
+        assert!(tsr_mpc_new(set, &s, &mut e).is_null());
+        assert_eq!(e.code, TSR_ERR_SETTINGS);
+        assert!(message(&e).contains("settings.mode"), "{}", message(&e));
+        s = base;
+        s.hc = s.hp + 1;
+        assert!(tsr_mpc_new(set, &s, &mut e).is_null());
+        assert!(message(&e).contains("Hc"), "{}", message(&e));
+        s = base;
+        s.lambda = f64::NAN;
+        assert!(tsr_mpc_new(set, &s, &mut e).is_null());
+        assert_eq!(e.code, TSR_ERR_NOT_FINITE);
+        s = base;
+        s.hp = usize::MAX;
+        s.hc = 1;
+        assert!(tsr_mpc_new(set, &s, &mut e).is_null());
+        assert_eq!(e.code, TSR_ERR_SETTINGS);
+        let mpc = tsr_mpc_new(set, &base, &mut e);
+        assert!(!mpc.is_null());
+        let r = [0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0];
+        assert_eq!(
+            tsr_mpc_set_reference(mpc, r.as_ptr(), &mut e),
+            TSR_ERR_NOT_FINITE
+        );
+        assert_eq!(tsr_mpc_set_reference(mpc, null(), &mut e), TSR_OK);
+        tsr_mpc_free(mpc);
+        tsr_set_free(set);
+        assert_eq!(
+            CStr::from_ptr(tubesynth_runtime_c::tsr_status_name(TSR_ERR_SET)).to_str(),
+            Ok("TSR_ERR_SET")
+        );
+    }
+}

@@ -1,0 +1,149 @@
+//! `examples/c/controller.c` built against the static library, as C99 and as C++17 (which
+//! compiles `tubesynth_runtime.h` both ways, with -Werror): its 100-step closed loop runs, its
+//! first plan equals the Rust API's to 1e-9, both builds print the same loop, and it refuses
+//! a missing or tampered set file with the code and message.
+
+mod common;
+
+use common::{compile, repo, run, temp_dir, C99, CXX17};
+use std::path::PathBuf;
+use tubesynth_runtime::{Mpc, MpcSettings, Obstacle, TubeSet};
+
+/// The example built as `lang` ("c" or "cpp") into a directory of the test `test`'s own.
+fn controller(lang: &str, test: &str) -> PathBuf {
+    let dir = temp_dir(&format!("{test}-{lang}"));
+    let exe = dir.join("controller");
+    let (compiler, flags) = if lang == "c" {
+        ("cc", C99)
+    } else {
+        ("c++", CXX17)
+    };
+    compile(
+        compiler,
+        flags,
+        &[&repo("examples/c/controller.c")],
+        true,
+        &exe,
+    );
+    exe
+}
+
+fn numbers(line: &str) -> Vec<f64> {
+    line.split_whitespace()
+        .skip(1)
+        .map(|x| x.parse().unwrap())
+        .collect()
+}
+
+/// The first plan of the example's loop, through the Rust API.
+fn rust_first_plan() -> Vec<f64> {
+    let set = TubeSet::load(&repo("sets/gao2014.tube.ron")).unwrap();
+    let settings = MpcSettings {
+        hp: 32,
+        hc: 32,
+        ..MpcSettings::default()
+    };
+    let xi0 = [0.0, set.v_nominal(), 0.0, 0.0, 0.2, 0.0];
+    let obstacles = [
+        Obstacle {
+            s_o: 25.0,
+            y_o: 0.5,
+            a_o: 4.0,
+            b_o: 1.5,
+        },
+        Obstacle {
+            s_o: 70.0,
+            y_o: -0.5,
+            a_o: 4.0,
+            b_o: 1.5,
+        },
+    ];
+    let mut mpc = Mpc::new(set, settings).unwrap();
+    mpc.step(&xi0, &[0.0; 3], &obstacles, &[])
+        .unwrap()
+        .inputs
+        .concat()
+}
+
+/// The output without its timings (the part after "; step median").
+fn untimed(out: &str) -> String {
+    out.lines()
+        .map(|l| l.split("; step median").next().unwrap())
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn the_c_closed_loop_runs_and_its_first_plan_is_the_rust_apis() {
+    let exe = controller("c", "first-plan");
+    let (code, out, err) = run(&exe, &["sets/gao2014.tube.ron", "--print-first-plan"]);
+    assert_eq!(code, Some(0), "{out}\n{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 3, "{out}");
+    let c_plan = numbers(lines[0]);
+    let rust_plan = rust_first_plan();
+    assert_eq!(c_plan.len(), 3 * 32);
+    let worst = c_plan
+        .iter()
+        .zip(&rust_plan)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(worst <= 1e-9, "first plan differs by {worst:e}");
+    assert!(
+        rust_plan.iter().any(|u| u.abs() > 1e-3),
+        "a plan that does something"
+    );
+    // the loop: 100 steps, no fallback, no clip, the error within Z's outer bound throughout
+    let summary = lines[1];
+    for part in [
+        "100 steps (Hp 32)",
+        " 0 fallbacks",
+        " 0 clipped",
+        "outer bound 100/100",
+    ] {
+        assert!(summary.contains(part), "{part:?} not in {summary}");
+    }
+    let xi = numbers(lines[2]);
+    assert!(
+        xi[5] > 60.0 && xi[5] < 75.0,
+        "5 s at about 13.9 m/s: s = {}",
+        xi[5]
+    );
+}
+
+#[test]
+fn the_cpp_build_prints_the_same_loop() {
+    let (c, cpp) = (controller("c", "same"), controller("cpp", "same"));
+    let args = ["sets/gao2014.tube.ron", "--steps", "40", "--seed", "7"];
+    let (code_c, out_c, err_c) = run(&c, &args);
+    let (code_cpp, out_cpp, err_cpp) = run(&cpp, &args);
+    assert_eq!((code_c, code_cpp), (Some(0), Some(0)), "{err_c}\n{err_cpp}");
+    assert_eq!(untimed(&out_c), untimed(&out_cpp));
+    // another seed is another loop
+    let (_, other, _) = run(
+        &c,
+        &["sets/gao2014.tube.ron", "--steps", "40", "--seed", "8"],
+    );
+    assert_ne!(untimed(&out_c), untimed(&other));
+}
+
+#[test]
+fn the_example_refuses_a_missing_or_tampered_set_with_the_code() {
+    let exe = controller("c", "refuses");
+    let (code, _, err) = run(&exe, &["sets/missing.tube.ron"]);
+    assert_eq!(code, Some(1));
+    assert!(
+        err.contains("TSR_ERR_IO") && err.contains("missing.tube.ron"),
+        "{err}"
+    );
+    let dir = temp_dir("controller-tampered");
+    let text = std::fs::read_to_string(repo("sets/gao2014.tube.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["gain"]["k"][1][4] = serde_json::json!(v["gain"]["k"][1][4].as_f64().unwrap() * 1.01);
+    let path = dir.join("tampered.tube.json");
+    std::fs::write(&path, v.to_string()).unwrap();
+    let (code, _, err) = run(&exe, &[path.to_str().unwrap()]);
+    assert_eq!(code, Some(1));
+    assert!(err.contains("TSR_ERR_SET"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+}
