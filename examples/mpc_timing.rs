@@ -8,9 +8,10 @@
 //! Each case is solved R times from a fresh controller (cold: setup included, no previous
 //! plan), R times on a built controller from zero increments (`built`: the QP structure
 //! exists, the start is as cold), and R times warm (the previous plan seeds the guess).
+//! The set file is also loaded R times (`load_median_s`: read, parse and the whole check).
 //! Prints one JSON line per case:
-//! `{"name", "median_s", "max_s", "built_median_s", "warm_median_s", "cost", "slack", "status", "qp_iterations",
-//!   "sqp_iterations", "inputs": [[3] × Hp], "states": [[6] × (Hp+1)]}`.
+//! `{"name", "median_s", "max_s", "built_median_s", "warm_median_s", "load_median_s", "cost", "slack", "status",
+//!   "qp_iterations", "sqp_iterations", "inputs": [[3] × Hp], "states": [[6] × (Hp+1)]}`.
 //!
 //! `mpc_timing --closed-loop SET [--steps N] [--seed S] [--print-first-plan]` runs instead the
 //! closed loop of `examples/c/controller.c` through the Rust API: the same settings, obstacles,
@@ -68,6 +69,13 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         .and_then(|i| args.get(i + 1))
         .map_or(Ok(21), |r| r.parse())?;
     let input: Input = serde_json::from_str(&std::fs::read_to_string(path)?)?;
+    let mut loads = Vec::new();
+    for _ in 0..reps.max(1) {
+        let t = Instant::now();
+        TubeSet::load(std::path::Path::new(&input.set))?;
+        loads.push(t.elapsed().as_secs_f64());
+    }
+    loads.sort_by(f64::total_cmp);
     let set = TubeSet::load(std::path::Path::new(&input.set))?;
     let settings = MpcSettings {
         hp: input.hp,
@@ -133,6 +141,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             "max_s": times[times.len() - 1],
             "warm_median_s": warm[warm.len() / 2],
             "built_median_s": built[built.len() / 2],
+            "load_median_s": loads[loads.len() / 2],
             "cost": p.cost,
             "slack": p.slack,
             "status": format!("{:?}", p.status),

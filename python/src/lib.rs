@@ -1,0 +1,50 @@
+//! # tubesynth (Python)
+//!
+//! The native half of the `tubesynth` Python package (`tubesynth._native`; the package's
+//! `__init__.py` re-exports it). Each class and function wraps the Rust crates' own code, so
+//! a set file loaded here passes exactly the check `tubesynth verify` runs, and an `Mpc` step
+//! is the runtime's step: nothing is reimplemented.
+//!
+//! Python sequences and numpy arrays come in (converted to f64 and checked for length and
+//! finiteness); numpy float64 arrays go out, row-major. Errors are the exception classes of
+//! [`errors`], each carrying the CLI's one-line message. Long calls (`synth`, `verify`, `tune`,
+//! an `Mpc` step, the exact Z test) release the GIL.
+
+mod arrays;
+mod errors;
+mod mpc;
+mod polytope;
+mod set;
+mod tune;
+
+use pyo3::prelude::*;
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("Error", py.get_type::<errors::Error>())?;
+    m.add("SchemaError", py.get_type::<errors::SchemaError>())?;
+    m.add(
+        "CertificateError",
+        py.get_type::<errors::CertificateError>(),
+    )?;
+    m.add("SynthesisError", py.get_type::<errors::SynthesisError>())?;
+    m.add("TuneError", py.get_type::<errors::TuneError>())?;
+    m.add("MpcError", py.get_type::<errors::MpcError>())?;
+    m.add("PolytopeError", py.get_type::<errors::PolytopeError>())?;
+    m.add("InputError", py.get_type::<errors::InputError>())?;
+    m.add_class::<set::PyTubeSet>()?;
+    m.add_class::<set::PyCertificate>()?;
+    m.add_class::<mpc::PyMpc>()?;
+    m.add_class::<mpc::PyPlan>()?;
+    m.add_function(wrap_pyfunction!(set::load_set, m)?)?;
+    m.add_function(wrap_pyfunction!(set::verify, m)?)?;
+    m.add_function(wrap_pyfunction!(set::synth, m)?)?;
+    m.add_function(wrap_pyfunction!(tune::tune, m)?)?;
+    m.add_function(wrap_pyfunction!(polytope::polytope_convert, m)?)?;
+    m.add_function(wrap_pyfunction!(polytope::polytope_minkowski, m)?)?;
+    m.add_function(wrap_pyfunction!(polytope::polytope_pontryagin, m)?)?;
+    m.add_function(wrap_pyfunction!(polytope::polytope_support, m)?)?;
+    Ok(())
+}
