@@ -13,7 +13,8 @@
 //! `{"name", "median_s", "max_s", "built_median_s", "warm_median_s", "load_median_s", "cost", "slack", "status",
 //!   "qp_iterations", "sqp_iterations", "inputs": [[3] × Hp], "states": [[6] × (Hp+1)]}`.
 //!
-//! `mpc_timing --closed-loop SET [--steps N] [--seed S] [--print-first-plan]` runs instead the
+//! `mpc_timing --closed-loop SET [--steps N] [--seed S] [--print-first-plan] [--print-final-state]`
+//! runs instead the
 //! closed loop of `examples/c/controller.c` through the Rust API: the same settings, obstacles,
 //! disturbance sequence and arithmetic, and the same output lines, so that the C ABI's
 //! per-step time can be compared with the Rust API's (docs/export.md) and the final states
@@ -171,7 +172,8 @@ fn next_unit(state: &mut u64) -> f64 {
 
 /// The loop of `examples/c/controller.c`, operation for operation.
 fn closed_loop(args: &[String]) -> Result<(), Box<dyn std::error::Error>> {
-    let usage = "usage: mpc_timing --closed-loop SET [--steps N] [--seed S] [--print-first-plan]";
+    let usage = "usage: mpc_timing --closed-loop SET [--steps N] [--seed S] [--print-first-plan] \
+                 [--print-final-state]";
     let value = |flag: &str| {
         args.iter()
             .position(|a| a == flag)
@@ -181,6 +183,7 @@ fn closed_loop(args: &[String]) -> Result<(), Box<dyn std::error::Error>> {
     let steps: usize = value("--steps").map_or(Ok(100), |s| s.parse())?;
     let mut rng: u64 = value("--seed").map_or(Ok(2014), |s| s.parse())?;
     let print_first_plan = args.iter().any(|a| a == "--print-first-plan");
+    let print_final_state = args.iter().any(|a| a == "--print-final-state");
     if steps == 0 {
         return Err(usage.into());
     }
@@ -265,7 +268,9 @@ fn closed_loop(args: &[String]) -> Result<(), Box<dyn std::error::Error>> {
         1e3 * times[steps / 2],
         1e3 * times[steps - 1]
     );
-    let fin: Vec<String> = xi.iter().map(|x| format!("{x:e}")).collect();
-    println!("final_xi {}", fin.join(" "));
+    if print_final_state {
+        let fin: Vec<String> = xi.iter().map(|x| format!("{x:e}")).collect();
+        println!("final_xi {}", fin.join(" "));
+    }
     Ok(())
 }

@@ -23,8 +23,8 @@ for _ in $(seq "$pairs"); do
     c_times+=("$(sed -E 's/.*step median ([0-9.]+) ms.*/\1/' <<<"$c_line")")
     rust_times+=("$(sed -E 's/.*step median ([0-9.]+) ms.*/\1/' <<<"$r_line")")
 done
-c_fin=$("$exe" sets/gao2014.tube.ron --steps "$steps" | tail -1 | cut -d' ' -f2-)
-r_fin=$(target/release/examples/mpc_timing --closed-loop sets/gao2014.tube.ron --steps "$steps" | tail -1 | cut -d' ' -f2-)
+c_fin=$("$exe" sets/gao2014.tube.ron --steps "$steps" --print-final-state | tail -1 | cut -d' ' -f2-)
+r_fin=$(target/release/examples/mpc_timing --closed-loop sets/gao2014.tube.ron --steps "$steps" --print-final-state | tail -1 | cut -d' ' -f2-)
 same=$(python3 - "$c_fin" "$r_fin" 2>/dev/null <<'PY' || echo "not compared (no python3)"
 import sys
 a = [float(x) for x in sys.argv[1].split()]

@@ -8,9 +8,9 @@
  * from a seeded generator. The nominal state moves along the plan. That is the setting of
  * the paper's Proposition: while no slack and no clip occur, xi - xi_bar stays in Z.
  *
- * It prints one summary line, then the final state with 17 digits. With --print-first-plan
- * it also prints the first plan's inputs, for tests. `mpc_timing --closed-loop` runs the same
- * loop through the Rust API and prints the same lines.
+ * It prints one summary line. For tests and comparisons, --print-first-plan also prints the
+ * first plan's inputs before it, and --print-final-state the final state (17 digits) after it.
+ * `mpc_timing --closed-loop` runs the same loop through the Rust API and prints the same lines.
  *
  * Build (from the repository root, after cargo build --release -p tubesynth-runtime-c):
  *   cc -std=c99 -O2 -Iruntime-c/include examples/c/controller.c \
@@ -63,7 +63,7 @@ int main(int argc, char **argv) {
     const char *path = NULL;
     long steps = 100;
     uint64_t seed = 2014;
-    int print_first_plan = 0;
+    int print_first_plan = 0, print_final_state = 0;
     int i;
     for (i = 1; i < argc; ++i) {
         if (strcmp(argv[i], "--steps") == 0 && i + 1 < argc) {
@@ -72,6 +72,8 @@ int main(int argc, char **argv) {
             seed = (uint64_t)strtoull(argv[++i], NULL, 10);
         } else if (strcmp(argv[i], "--print-first-plan") == 0) {
             print_first_plan = 1;
+        } else if (strcmp(argv[i], "--print-final-state") == 0) {
+            print_final_state = 1;
         } else if (path == NULL) {
             path = argv[i];
         } else {
@@ -80,7 +82,9 @@ int main(int argc, char **argv) {
         }
     }
     if (path == NULL || steps < 1 || steps > MAX_STEPS) {
-        fprintf(stderr, "usage: controller SET [--steps N (1..%d)] [--seed S] [--print-first-plan]\n",
+        fprintf(stderr,
+                "usage: controller SET [--steps N (1..%d)] [--seed S] [--print-first-plan] "
+                "[--print-final-state]\n",
                 MAX_STEPS);
         return 2;
     }
@@ -205,8 +209,10 @@ int main(int argc, char **argv) {
            "max %.4f ms\n",
            steps, hp, fallbacks, slack_steps, clipped_steps, in_outer, steps, max_abs_ey, xi[5],
            1e3 * times[steps / 2], 1e3 * times[steps - 1]);
-    printf("final_xi %.17g %.17g %.17g %.17g %.17g %.17g\n", xi[0], xi[1], xi[2], xi[3], xi[4],
-           xi[5]);
+    if (print_final_state) {
+        printf("final_xi %.17g %.17g %.17g %.17g %.17g %.17g\n", xi[0], xi[1], xi[2], xi[3], xi[4],
+               xi[5]);
+    }
     tsr_mpc_free(mpc);
     tsr_set_free(set);
     free(g);

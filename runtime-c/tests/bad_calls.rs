@@ -41,6 +41,28 @@ fn good_set() -> *mut TsrSet {
     set
 }
 
+/// `tsr_mpc_step` from `xi` with u_prev = 0, the obstacles and the preview as (pointer, count).
+unsafe fn step(
+    mpc: *mut TsrMpc,
+    xi: &[f64; 6],
+    (obs, n_obs): (*const TsrObstacle, usize),
+    (preview, n_preview): (*const f64, usize),
+    plan: *mut TsrPlan,
+    err: *mut TsrError,
+) -> i32 {
+    tsr_mpc_step(
+        mpc,
+        xi.as_ptr(),
+        [0.0; 3].as_ptr(),
+        obs,
+        n_obs,
+        preview,
+        n_preview,
+        plan,
+        err,
+    )
+}
+
 fn empty_plan(inputs: &mut [f64], states: &mut [f64]) -> TsrPlan {
     TsrPlan {
         inputs: inputs.as_mut_ptr(),
@@ -125,60 +147,21 @@ fn null_handles_and_buffers_are_refused_and_free_of_null_is_a_no_op() {
         let mut hp = 0usize;
         assert_eq!(tsr_mpc_horizon(null(), &mut hp, &mut e), TSR_ERR_NULL);
         let mut plan = empty_plan(&mut [0.0; 48], &mut [0.0; 102]);
-        let code = tsr_mpc_step(
-            null_mut(),
-            xi.as_ptr(),
-            [0.0; 3].as_ptr(),
-            null(),
-            0,
-            null(),
-            0,
-            &mut plan,
-            &mut e,
-        );
+        let code = step(null_mut(), &xi, (null(), 0), (null(), 0), &mut plan, &mut e);
         assert_eq!(code, TSR_ERR_NULL);
         assert_eq!(tsr_mpc_reset(null_mut(), &mut e), TSR_ERR_NULL);
         let mpc = tsr_mpc_new(set, null(), &mut e);
         assert!(!mpc.is_null(), "{}", message(&e));
-        tsr_set_free(set); // the controller keeps its own copy
-                           // obstacles announced but not passed
-        let code = tsr_mpc_step(
-            mpc,
-            xi.as_ptr(),
-            [0.0; 3].as_ptr(),
-            null(),
-            2,
-            null(),
-            0,
-            &mut plan,
-            &mut e,
-        );
+        // the controller keeps its own copy of the set
+        tsr_set_free(set);
+        // obstacles announced but not passed
+        let code = step(mpc, &xi, (null(), 2), (null(), 0), &mut plan, &mut e);
         assert_eq!(code, TSR_ERR_NULL);
         assert!(message(&e).contains("obs"), "{}", message(&e));
-        let code = tsr_mpc_step(
-            mpc,
-            xi.as_ptr(),
-            [0.0; 3].as_ptr(),
-            null(),
-            0,
-            null(),
-            0,
-            null_mut(),
-            &mut e,
-        );
+        let code = step(mpc, &xi, (null(), 0), (null(), 0), null_mut(), &mut e);
         assert_eq!(code, TSR_ERR_NULL);
         // with everything in place the step runs, even with err NULL
-        let code = tsr_mpc_step(
-            mpc,
-            xi.as_ptr(),
-            [0.0; 3].as_ptr(),
-            null(),
-            0,
-            null(),
-            0,
-            &mut plan,
-            null_mut(),
-        );
+        let code = step(mpc, &xi, (null(), 0), (null(), 0), &mut plan, null_mut());
         assert_eq!(code, TSR_OK);
         assert_eq!((plan.hp, plan.status), (16, TSR_PLAN_RTI));
         tsr_mpc_free(mpc);
@@ -196,17 +179,7 @@ fn nan_and_infinity_are_refused_naming_the_element() {
         let mut plan = empty_plan(&mut inputs, &mut states);
         let mut xi = [0.0, 13.9, 0.0, 0.0, 0.0, 0.0];
         xi[3] = f64::NAN;
-        let code = tsr_mpc_step(
-            mpc,
-            xi.as_ptr(),
-            [0.0; 3].as_ptr(),
-            null(),
-            0,
-            null(),
-            0,
-            &mut plan,
-            &mut e,
-        );
+        let code = step(mpc, &xi, (null(), 0), (null(), 0), &mut plan, &mut e);
         assert_eq!(code, TSR_ERR_NOT_FINITE);
         assert!(message(&e).contains("xi0[3]"), "{}", message(&e));
         xi[3] = 0.0;
@@ -216,28 +189,15 @@ fn nan_and_infinity_are_refused_naming_the_element() {
             a_o: 4.0,
             b_o: 1.5,
         }];
-        let code = tsr_mpc_step(
-            mpc,
-            xi.as_ptr(),
-            [0.0; 3].as_ptr(),
-            obs.as_ptr(),
-            1,
-            null(),
-            0,
-            &mut plan,
-            &mut e,
-        );
+        let code = step(mpc, &xi, (obs.as_ptr(), 1), (null(), 0), &mut plan, &mut e);
         assert_eq!(code, TSR_ERR_NOT_FINITE);
         assert!(message(&e).contains("obs[0]"), "{}", message(&e));
         let preview = [0.0, f64::NAN];
-        let code = tsr_mpc_step(
+        let code = step(
             mpc,
-            xi.as_ptr(),
-            [0.0; 3].as_ptr(),
-            null(),
-            0,
-            preview.as_ptr(),
-            2,
+            &xi,
+            (null(), 0),
+            (preview.as_ptr(), 2),
             &mut plan,
             &mut e,
         );
@@ -265,17 +225,7 @@ fn nan_and_infinity_are_refused_naming_the_element() {
             a_o: 0.0,
             b_o: 1.5,
         }];
-        let code = tsr_mpc_step(
-            mpc,
-            xi.as_ptr(),
-            [0.0; 3].as_ptr(),
-            obs.as_ptr(),
-            1,
-            null(),
-            0,
-            &mut plan,
-            &mut e,
-        );
+        let code = step(mpc, &xi, (obs.as_ptr(), 1), (null(), 0), &mut plan, &mut e);
         assert_eq!(code, TSR_ERR_INPUT, "{}", message(&e));
         tsr_mpc_free(mpc);
         tsr_set_free(set);
@@ -316,60 +266,20 @@ fn short_buffers_are_refused_before_anything_is_written() {
         let mut states = [5.0; 102];
         let mut plan = empty_plan(&mut inputs, &mut states);
         let xi = [0.0, 13.9, 0.0, 0.0, 0.0, 0.0];
-        let code = tsr_mpc_step(
-            mpc,
-            xi.as_ptr(),
-            [0.0; 3].as_ptr(),
-            null(),
-            0,
-            null(),
-            0,
-            &mut plan,
-            &mut e,
-        );
+        let code = step(mpc, &xi, (null(), 0), (null(), 0), &mut plan, &mut e);
         assert_eq!(code, TSR_ERR_SIZE);
         assert!(message(&e).contains("out->inputs"), "{}", message(&e));
         assert!(inputs.iter().chain(&states).all(|&x| x == 5.0));
         // states may be left out, but not given short
         let mut inputs = [0.0; 48];
         let mut plan = empty_plan(&mut inputs, &mut states[..101]);
-        let code = tsr_mpc_step(
-            mpc,
-            xi.as_ptr(),
-            [0.0; 3].as_ptr(),
-            null(),
-            0,
-            null(),
-            0,
-            &mut plan,
-            &mut e,
-        );
+        let code = step(mpc, &xi, (null(), 0), (null(), 0), &mut plan, &mut e);
         assert_eq!(code, TSR_ERR_SIZE);
         plan.states = null_mut();
         plan.states_len = 0;
-        let code = tsr_mpc_step(
-            mpc,
-            xi.as_ptr(),
-            [0.0; 3].as_ptr(),
-            null(),
-            0,
-            null(),
-            0,
-            &mut plan,
-            &mut e,
-        );
+        let code = step(mpc, &xi, (null(), 0), (null(), 0), &mut plan, &mut e);
         assert_eq!(code, TSR_OK, "{}", message(&e));
-        let code = tsr_mpc_step(
-            mpc,
-            xi.as_ptr(),
-            [0.0; 3].as_ptr(),
-            null(),
-            1 << 40,
-            null(),
-            0,
-            &mut plan,
-            &mut e,
-        );
+        let code = step(mpc, &xi, (null(), 1 << 40), (null(), 0), &mut plan, &mut e);
         assert_eq!(code, TSR_ERR_SIZE);
         tsr_mpc_free(mpc);
         tsr_set_free(set);

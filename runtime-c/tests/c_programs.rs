@@ -76,7 +76,14 @@ fn untimed(out: &str) -> String {
 #[test]
 fn the_c_closed_loop_runs_and_its_first_plan_is_the_rust_apis() {
     let exe = controller("c", "first-plan");
-    let (code, out, err) = run(&exe, &["sets/gao2014.tube.ron", "--print-first-plan"]);
+    let (code, out, err) = run(
+        &exe,
+        &[
+            "sets/gao2014.tube.ron",
+            "--print-first-plan",
+            "--print-final-state",
+        ],
+    );
     assert_eq!(code, Some(0), "{out}\n{err}");
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines.len(), 3, "{out}");
@@ -104,6 +111,9 @@ fn the_c_closed_loop_runs_and_its_first_plan_is_the_rust_apis() {
         assert!(summary.contains(part), "{part:?} not in {summary}");
     }
     let xi = numbers(lines[2]);
+    // without the test flags, the example prints its one summary line
+    let (code, out, _) = run(&exe, &["sets/gao2014.tube.ron", "--steps", "10"]);
+    assert_eq!((code, out.lines().count()), (Some(0), 1), "{out}");
     assert!(
         xi[5] > 60.0 && xi[5] < 75.0,
         "5 s at about 13.9 m/s: s = {}",
@@ -114,7 +124,14 @@ fn the_c_closed_loop_runs_and_its_first_plan_is_the_rust_apis() {
 #[test]
 fn the_cpp_build_prints_the_same_loop() {
     let (c, cpp) = (controller("c", "same"), controller("cpp", "same"));
-    let args = ["sets/gao2014.tube.ron", "--steps", "40", "--seed", "7"];
+    let args = [
+        "sets/gao2014.tube.ron",
+        "--steps",
+        "40",
+        "--seed",
+        "7",
+        "--print-final-state",
+    ];
     let (code_c, out_c, err_c) = run(&c, &args);
     let (code_cpp, out_cpp, err_cpp) = run(&cpp, &args);
     assert_eq!((code_c, code_cpp), (Some(0), Some(0)), "{err_c}\n{err_cpp}");
