@@ -286,8 +286,7 @@ impl PyTubeSet {
         if !(tol.is_finite() && tol >= 0.0) {
             return Err(input(format!("tol is {tol}, must be finite and ≥ 0")));
         }
-        let (a, b) = (self.set.state_a(), self.set.state_b());
-        Ok((0..a.nrows()).all(|i| (0..6).map(|j| a[(i, j)] * xi[j]).sum::<f64>() <= b[i] + tol))
+        Ok(self.set.in_tightened_state(&xi, tol))
     }
 
     /// ξ⁺ = f_d(ξ, u) with road heading rate ψ̇_d: the MPC's prediction model.

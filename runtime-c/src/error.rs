@@ -58,20 +58,30 @@ impl Failure {
     }
 }
 
+/// Every status code with its name, NUL-terminated for C.
+const STATUS_NAMES: [(i32, &str); 9] = [
+    (TSR_OK, "TSR_OK\0"),
+    (TSR_ERR_NULL, "TSR_ERR_NULL\0"),
+    (TSR_ERR_NOT_FINITE, "TSR_ERR_NOT_FINITE\0"),
+    (TSR_ERR_SIZE, "TSR_ERR_SIZE\0"),
+    (TSR_ERR_IO, "TSR_ERR_IO\0"),
+    (TSR_ERR_SET, "TSR_ERR_SET\0"),
+    (TSR_ERR_SETTINGS, "TSR_ERR_SETTINGS\0"),
+    (TSR_ERR_INPUT, "TSR_ERR_INPUT\0"),
+    (TSR_ERR_INTERNAL, "TSR_ERR_INTERNAL\0"),
+];
+
+/// The name of a status code, with its terminating NUL.
+pub fn status_name_c(code: i32) -> &'static str {
+    STATUS_NAMES
+        .iter()
+        .find(|(c, _)| *c == code)
+        .map_or("unknown status\0", |(_, name)| name)
+}
+
 /// The name of a status code.
 pub fn status_name(code: i32) -> &'static str {
-    match code {
-        TSR_OK => "TSR_OK",
-        TSR_ERR_NULL => "TSR_ERR_NULL",
-        TSR_ERR_NOT_FINITE => "TSR_ERR_NOT_FINITE",
-        TSR_ERR_SIZE => "TSR_ERR_SIZE",
-        TSR_ERR_IO => "TSR_ERR_IO",
-        TSR_ERR_SET => "TSR_ERR_SET",
-        TSR_ERR_SETTINGS => "TSR_ERR_SETTINGS",
-        TSR_ERR_INPUT => "TSR_ERR_INPUT",
-        TSR_ERR_INTERNAL => "TSR_ERR_INTERNAL",
-        _ => "unknown status",
-    }
+    status_name_c(code).trim_end_matches('\0')
 }
 
 /// `text` into `buf` as a NUL-terminated C string, cut at a UTF-8 character boundary when it

@@ -42,19 +42,7 @@ pub extern "C" fn tsr_version() -> *const c_char {
 /// The name of a status code (static storage).
 #[no_mangle]
 pub extern "C" fn tsr_status_name(code: i32) -> *const c_char {
-    let name: &'static str = match status_name(code) {
-        "TSR_OK" => "TSR_OK\0",
-        "TSR_ERR_NULL" => "TSR_ERR_NULL\0",
-        "TSR_ERR_NOT_FINITE" => "TSR_ERR_NOT_FINITE\0",
-        "TSR_ERR_SIZE" => "TSR_ERR_SIZE\0",
-        "TSR_ERR_IO" => "TSR_ERR_IO\0",
-        "TSR_ERR_SET" => "TSR_ERR_SET\0",
-        "TSR_ERR_SETTINGS" => "TSR_ERR_SETTINGS\0",
-        "TSR_ERR_INPUT" => "TSR_ERR_INPUT\0",
-        "TSR_ERR_INTERNAL" => "TSR_ERR_INTERNAL\0",
-        _ => "unknown status\0",
-    };
-    name.as_ptr().cast()
+    error::status_name_c(code).as_ptr().cast()
 }
 
 // the handles' thread rules, checked by the compiler

@@ -397,11 +397,7 @@ pub unsafe extern "C" fn tsr_set_in_tightened_state(
             ));
         }
         let inside = crate::args::handle_mut(inside, "inside")?;
-        let (a, b) = (s.state_a(), s.state_b());
-        let ok = (0..a.nrows()).all(|i| {
-            let ax: f64 = (0..6).map(|j| a[(i, j)] * xi[j]).sum();
-            ax <= b[i] + tol
-        });
+        let ok = s.in_tightened_state(&xi, tol);
         *inside = i32::from(ok);
         Ok(())
     })

@@ -225,4 +225,10 @@ impl TubeSet {
     pub fn v_nominal(&self) -> f64 {
         self.file.model.v_nominal
     }
+
+    /// Whether ξ satisfies every row of Ξ̄ to `tol` (absolute): state_a ξ ≤ state_b + tol.
+    pub fn in_tightened_state(&self, xi: &[f64; 6], tol: f64) -> bool {
+        let (a, b) = (&self.state_a, &self.state_b);
+        (0..a.nrows()).all(|i| (0..6).map(|j| a[(i, j)] * xi[j]).sum::<f64>() <= b[i] + tol)
+    }
 }
