@@ -74,7 +74,7 @@ pub fn to_tube_file(s: &Synthesis, f: &VehicleFile, disturbance_margin: f64) -> 
             r: rows(&r),
         },
         disturbance: DisturbanceRecord {
-            reading: if d.w_is_rate { "Rate" } else { "PerStep" }.into(),
+            reading: d.reading.name().into(),
             w_max: d.w_max.iter().copied().collect(),
             w_lo: w_radius.iter().map(|x| -x).collect(),
             w_hi: w_radius.iter().copied().collect(),

@@ -33,7 +33,7 @@ use super::synthesis::{design_and_small_gain, diverges, settings_of, synthesize}
 use super::tighten::{tube_needs, TubeNeeds};
 use super::TubeError;
 use crate::vehicle::{
-    Disturbance, Envelope, InputsFile, Interval, TubeDesign, VehicleFile, INPUT_NAMES, STATE_NAMES,
+    Envelope, InputsFile, Interval, TubeDesign, VehicleFile, INPUT_NAMES, STATE_NAMES,
 };
 use std::time::Instant;
 
@@ -202,10 +202,7 @@ pub fn margin_or_divergence(
 /// The file with its W scaled by κ (for checks of the closed form, and the CLI's what-ifs).
 pub fn scaled_disturbance(f: &VehicleFile, kappa: f64) -> VehicleFile {
     let mut g = f.clone();
-    g.disturbance = match &f.disturbance {
-        Disturbance::PerStep(w) => Disturbance::PerStep(w.iter().map(|x| x * kappa).collect()),
-        Disturbance::Rate(w) => Disturbance::Rate(w.iter().map(|x| x * kappa).collect()),
-    };
+    g.disturbance = f.disturbance.scaled(kappa);
     g
 }
 

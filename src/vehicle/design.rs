@@ -2,17 +2,21 @@
 //! ancillary gain K (LQR per block, or one full design), the closed loop A_K = Ad + Bd K, the
 //! bounds of the nonlinearity over the envelope and the disturbance set W_d.
 //!
-//! W_d is held as a generator matrix, W_d = G_w [−1, 1]⁶: `PerStep(w)` gives G_w = diag(w), and
+//! W_d is held as a generator matrix, W_d = G_w [−1, 1]^m: `PerStep(w)` gives G_w = diag(w),
 //! `Rate(w)` — a disturbance constant over the step entering like g — gives G_w = Γ diag(w), the
-//! exact parallelotope (its box hull |Γ| w is what a box reading would use).
+//! exact parallelotope (its box hull |Γ| w is what a box reading would use), and
+//! `Zonotope(generators)` gives its generators, split by the gain's blocks
+//! ([`tubesynth_runtime::schema::Disturbance::discrete`], the one definition the certificate
+//! uses too).
 
 use super::{
-    discretise, nonlinearity_bounds, solve_dare, BicycleModel, Discrete, Disturbance, Envelope,
+    discretise, nonlinearity_bounds, solve_dare, BicycleModel, Discrete, Envelope,
     NonlinearityBounds, TubeGain, VehicleError, VehicleFile, Weights, LAT, LAT_INPUT, LON,
     LON_INPUTS,
 };
 use nalgebra::{DMatrix, DVector};
 use tubesynth_runtime::certificate::{BoundMode, ErrorDynamics};
+use tubesynth_runtime::schema::{DiscreteDisturbance, Reading};
 
 /// The derived quantities of one vehicle file.
 #[derive(Debug, Clone)]
@@ -35,11 +39,11 @@ pub struct TubeDesign {
     pub ak: DMatrix<f64>,
     /// J̄, |Γ| J̄, L, L_d over Ξ.
     pub bounds: NonlinearityBounds,
-    /// The disturbance bound w_max of the file.
+    /// The disturbance bound w_max of the file (`Zonotope`: the box-hull half-widths of W).
     pub w_max: DVector<f64>,
-    /// `Rate(w)` (W_d = Γ box(w)) rather than `PerStep(w)` (W_d = box(w)).
-    pub w_is_rate: bool,
-    /// Generators of W_d (6 × 6; zero columns allowed).
+    /// How the file gives W.
+    pub reading: Reading,
+    /// Generators of W_d (6 × m; zero columns allowed for `PerStep` and `Rate`).
     pub w_generators: DMatrix<f64>,
     /// The state partition in which A_K, Γ and W_d are block-diagonal: the lateral and the
     /// longitudinal block for a block-diagonal gain, one block of all six states otherwise.
@@ -74,19 +78,9 @@ impl TubeDesign {
         let ad = DMatrix::from_fn(6, 6, |i, j| discrete.ad[(i, j)]);
         let bd = DMatrix::from_fn(6, 3, |i, j| discrete.bd[(i, j)]);
         let (k, blocks) = gain(f, &ad, &bd)?;
-        let (w, w_is_rate) = match &f.disturbance {
-            Disturbance::PerStep(w) => (w, false),
-            Disturbance::Rate(w) => (w, true),
-        };
-        Self::from_parts(
-            model,
-            f.ts,
-            f.envelope(),
-            k,
-            DVector::from_column_slice(w),
-            w_is_rate,
-            blocks,
-        )
+        let states: Vec<&[usize]> = blocks.iter().map(|b| b.states.as_slice()).collect();
+        let w = f.disturbance.discrete(&discrete.gamma, &states);
+        Self::from_parts(model, f.ts, f.envelope(), k, w, blocks)
     }
 
     /// The design of a given gain (as a set file stores it): discretisation, closed loop,
@@ -96,19 +90,24 @@ impl TubeDesign {
         ts: f64,
         envelope: Envelope,
         k: DMatrix<f64>,
-        w_max: DVector<f64>,
-        w_is_rate: bool,
+        w: DiscreteDisturbance,
         blocks: Vec<Block>,
     ) -> Result<Self, VehicleError> {
-        if k.shape() != (3, 6) || w_max.len() != 6 {
+        if k.shape() != (3, 6) || w.w_max.len() != 6 || w.generators.nrows() != 6 {
             return Err(VehicleError::Dimension(format!(
-                "K is {}×{} (expected 3×6), w_max has {} entries (expected 6)",
+                "K is {}×{} (expected 3×6), w_max has {} entries and W_d {} rows (expected 6)",
                 k.nrows(),
                 k.ncols(),
-                w_max.len()
+                w.w_max.len(),
+                w.generators.nrows()
             )));
         }
-        if w_max.iter().any(|x| !x.is_finite() || *x < 0.0) {
+        if w.w_max
+            .iter()
+            .chain(w.generators.iter())
+            .any(|x| !x.is_finite())
+            || w.w_max.iter().any(|x| *x < 0.0)
+        {
             return Err(VehicleError::Parameter {
                 field: "disturbance",
                 problem: "every bound must be finite and ≥ 0".into(),
@@ -120,11 +119,6 @@ impl TubeDesign {
         let gamma = DMatrix::from_fn(6, 6, |i, j| discrete.gamma[(i, j)]);
         let ak = &ad + &bd * &k;
         let bounds = nonlinearity_bounds(&model, &envelope, &discrete.gamma)?;
-        let w_generators = if w_is_rate {
-            &gamma * DMatrix::from_diagonal(&w_max)
-        } else {
-            DMatrix::from_diagonal(&w_max)
-        };
         Ok(Self {
             model,
             discrete,
@@ -135,9 +129,9 @@ impl TubeDesign {
             k,
             ak,
             bounds,
-            w_max,
-            w_is_rate,
-            w_generators,
+            w_max: w.w_max,
+            reading: w.reading,
+            w_generators: w.generators,
             blocks,
         })
     }
@@ -156,7 +150,7 @@ impl TubeDesign {
             gamma: self.gamma.clone(),
             w_generators: self.w_generators.clone(),
             w_max: self.w_max.clone(),
-            w_is_rate: self.w_is_rate,
+            reading: self.reading,
             jbar: self.jbar(),
             lipschitz_d: self.bounds.lipschitz_d,
         }

@@ -18,6 +18,7 @@
 
 use super::CertificateError;
 use crate::model::STATE_NAMES;
+use crate::schema::Reading;
 use nalgebra::{DMatrix, DVector};
 
 /// How the nonlinearity is bounded (SPEC §7).
@@ -57,12 +58,13 @@ pub struct ErrorDynamics {
     pub ak: DMatrix<f64>,
     /// Γ (n × n).
     pub gamma: DMatrix<f64>,
-    /// Generators of W_d (n × n; Γ diag(w_max) for `Rate`, diag(w_max) for `PerStep`).
+    /// Generators of W_d (n × m; Γ diag(w_max) for `Rate`, diag(w_max) for `PerStep`, the
+    /// block-split generators for `Zonotope`).
     pub w_generators: DMatrix<f64>,
-    /// w_max.
+    /// w_max (`Zonotope`: the box-hull half-widths of W).
     pub w_max: DVector<f64>,
-    /// `Rate` rather than `PerStep`.
-    pub w_is_rate: bool,
+    /// How W was given.
+    pub reading: Reading,
     /// J̄ ≥ sup_Ξ |∂g/∂ξ| (componentwise mode).
     pub jbar: DMatrix<f64>,
     /// L_d ≥ Lip(Γ g) (paper mode).
@@ -75,35 +77,49 @@ impl ErrorDynamics {
         let nb = states.len();
         let sub = |m: &DMatrix<f64>| DMatrix::from_fn(nb, nb, |i, j| m[(states[i], states[j])]);
         let gamma_b = sub(&self.gamma);
+        let w_b = self.block_w_generators(states);
+        let stack = |a: &DMatrix<f64>, b: DMatrix<f64>| {
+            let mut g = DMatrix::zeros(nb, a.ncols() + b.ncols());
+            g.columns_mut(0, a.ncols()).copy_from(a);
+            g.columns_mut(a.ncols(), b.ncols()).copy_from(&b);
+            g
+        };
         match self.mode {
             BoundMode::Componentwise => {
                 let q = &self.jbar * r;
                 let qb = DVector::from_fn(nb, |i, _| q[states[i]]);
-                if self.w_is_rate {
+                if self.reading == Reading::Rate {
+                    // w and the nonlinear term enter through the same Γ: one parallelotope
                     let wb = DVector::from_fn(nb, |i, _| self.w_max[states[i]]);
                     &gamma_b * DMatrix::from_diagonal(&(wb + qb))
                 } else {
-                    let mut g = DMatrix::zeros(nb, 2 * nb);
-                    g.columns_mut(0, nb).copy_from(&sub(&self.w_generators));
-                    g.columns_mut(nb, nb)
-                        .copy_from(&(&gamma_b * DMatrix::from_diagonal(&qb)));
-                    g
+                    stack(&w_b, &gamma_b * DMatrix::from_diagonal(&qb))
                 }
             }
             BoundMode::Paper => {
                 let t = self.lipschitz_d * r.norm();
-                if self.w_is_rate {
-                    let mut g = DMatrix::zeros(nb, 2 * nb);
-                    g.columns_mut(0, nb).copy_from(&sub(&self.w_generators));
-                    g.columns_mut(nb, nb)
-                        .copy_from(&(DMatrix::<f64>::identity(nb, nb) * t));
-                    g
-                } else {
+                if self.reading == Reading::PerStep {
                     let wb = DVector::from_fn(nb, |i, _| self.w_max[states[i]] + t);
                     DMatrix::from_diagonal(&wb)
+                } else {
+                    stack(&w_b, DMatrix::<f64>::identity(nb, nb) * t)
                 }
             }
         }
+    }
+
+    /// The generators of W_d restricted to the block `states`: its rows there, and the columns
+    /// that are not zero on them (every column of a `PerStep` or `Rate` W, zero ones included:
+    /// the set files' W̃ have always kept them).
+    pub fn block_w_generators(&self, states: &[usize]) -> DMatrix<f64> {
+        let g = &self.w_generators;
+        let cols: Vec<usize> = (0..g.ncols())
+            .filter(|&j| match self.reading {
+                Reading::PerStep | Reading::Rate => states.contains(&j),
+                Reading::Zonotope => states.iter().any(|&s| g[(s, j)] != 0.0),
+            })
+            .collect();
+        DMatrix::from_fn(states.len(), cols.len(), |i, j| g[(states[i], cols[j])])
     }
 
     /// The blocks partition the states, and A_K, Γ and W_d have no entry coupling two of them.
@@ -129,26 +145,34 @@ impl ErrorDynamics {
                 "the blocks do not cover every state",
             ));
         }
-        for (name, m) in [
-            ("A_K", &self.ak),
-            ("Γ", &self.gamma),
-            ("W_d", &self.w_generators),
-        ] {
+        for (name, m) in [("A_K", &self.ak), ("Γ", &self.gamma)] {
             for i in 0..n {
                 for j in 0..n {
                     if owner[i] != owner[j] && m[(i, j)] != 0.0 {
-                        return Err(CertificateError::record(
-                            field,
-                            format!(
-                                "{name} couples {} and {} across the blocks; use one full design",
-                                STATE_NAMES.get(i).unwrap_or(&"?"),
-                                STATE_NAMES.get(j).unwrap_or(&"?")
-                            ),
-                        ));
+                        return Err(couples(name, i, j));
                     }
                 }
             }
         }
+        // each generator of W_d lies in one block
+        let g = &self.w_generators;
+        for j in 0..g.ncols() {
+            let nz: Vec<usize> = (0..n).filter(|&i| g[(i, j)] != 0.0).collect();
+            if let Some(&i) = nz.iter().find(|&&i| owner[i] != owner[nz[0]]) {
+                return Err(couples("W_d", nz[0], i));
+            }
+        }
         Ok(())
     }
+}
+
+fn couples(name: &str, i: usize, j: usize) -> CertificateError {
+    CertificateError::record(
+        "tube.blocks",
+        format!(
+            "{name} couples {} and {} across the blocks; use one full design",
+            STATE_NAMES.get(i).unwrap_or(&"?"),
+            STATE_NAMES.get(j).unwrap_or(&"?")
+        ),
+    )
 }

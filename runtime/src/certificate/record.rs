@@ -23,8 +23,8 @@ use super::tolerance::{BOUND_AGREEMENT, MATRIX_AGREEMENT};
 use super::weights::{gain_weights, structure_blocks};
 use super::{BoundMode, CertificateError, ErrorDynamics};
 use crate::model::{discretise, nonlinearity_bounds, INPUT_NAMES, STATE_NAMES};
-use crate::schema::{Bounding, Disturbance, HRows, TubeFile};
-use nalgebra::{DMatrix, DVector};
+use crate::schema::{Bounding, HRows, TubeFile};
+use nalgebra::DMatrix;
 
 pub(crate) fn matrix(rows: &[Vec<f64>]) -> DMatrix<f64> {
     let c = rows.first().map_or(0, |x| x.len());
@@ -216,15 +216,10 @@ pub fn error_dynamics(tf: &TubeFile) -> Result<(ErrorDynamics, f64), Certificate
     let bd = dyn6(&|i, j| discrete.bd[(i, j)], 3);
     let gamma = dyn6(&|i, j| discrete.gamma[(i, j)], 6);
     let (structure, q, r) = gain_weights(f);
-    let (w, w_is_rate) = match &f.disturbance {
-        Disturbance::PerStep(w) => (DVector::from_column_slice(w), false),
-        Disturbance::Rate(w) => (DVector::from_column_slice(w), true),
-    };
-    let w_generators = if w_is_rate {
-        &gamma * DMatrix::from_diagonal(&w)
-    } else {
-        DMatrix::from_diagonal(&w)
-    };
+    let expected_blocks = structure_blocks(&structure);
+    let block_states: Vec<&[usize]> = expected_blocks.iter().map(|(_, s)| s.as_slice()).collect();
+    let wd = f.disturbance.discrete(&discrete.gamma, &block_states);
+    let w_generators = wd.generators.clone();
     let w_radius = w_generators.abs().column_sum();
     let m = &tf.model;
     let mut difference: f64 = 0.0;
@@ -298,8 +293,7 @@ pub fn error_dynamics(tf: &TubeFile) -> Result<(ErrorDynamics, f64), Certificate
             ),
         ));
     }
-    let reading = if w_is_rate { "Rate" } else { "PerStep" };
-    if tf.disturbance.reading != reading || tf.disturbance.w_max != w.as_slice() {
+    if tf.disturbance.reading != wd.reading.name() || tf.disturbance.w_max != wd.w_max.as_slice() {
         return Err(CertificateError::record(
             "disturbance.w_max",
             "differs from the vehicle record's disturbance",
@@ -311,9 +305,10 @@ pub fn error_dynamics(tf: &TubeFile) -> Result<(ErrorDynamics, f64), Certificate
         .iter()
         .map(|b| (b.name.as_str(), b.states.as_slice()))
         .collect();
-    let expected = structure_blocks(&structure);
-    let expected: Vec<(&str, &[usize])> =
-        expected.iter().map(|(n, s)| (*n, s.as_slice())).collect();
+    let expected: Vec<(&str, &[usize])> = expected_blocks
+        .iter()
+        .map(|(n, s)| (*n, s.as_slice()))
+        .collect();
     if blocks != expected {
         return Err(CertificateError::record(
             "tube.blocks",
@@ -355,8 +350,8 @@ pub fn error_dynamics(tf: &TubeFile) -> Result<(ErrorDynamics, f64), Certificate
             ak: &ad + &bd * &k,
             gamma,
             w_generators,
-            w_max: w,
-            w_is_rate,
+            w_max: wd.w_max,
+            reading: wd.reading,
             jbar,
             lipschitz_d: bounds.lipschitz_d,
         },

@@ -1,5 +1,6 @@
 //! File schemas and their validation.
 
+mod disturbance;
 mod error;
 mod family_file;
 mod format;
@@ -8,6 +9,9 @@ mod polytope_file;
 mod tube_file;
 mod vehicle_file;
 
+pub use disturbance::{
+    split_by_blocks, DiscreteDisturbance, Disturbance, Reading, MAX_W_GENERATORS,
+};
 pub use error::SchemaError;
 pub use family_file::{
     FamilyFile, FamilyGrid, FamilyMember, MemberStatus, FAMILY_FORMAT, FAMILY_VERSION,
@@ -21,6 +25,6 @@ pub use tube_file::{
     TubeRecord, N_INPUTS, N_STATES, TUBE_FORMAT, TUBE_VERSION,
 };
 pub use vehicle_file::{
-    Bounding, Disturbance, EnvelopeFile, InputsFile, Interval, SynthesisFile, TubeGain,
-    VehicleFile, VehicleFileError, Weights,
+    Bounding, EnvelopeFile, InputsFile, Interval, SynthesisFile, TubeGain, VehicleFile,
+    VehicleFileError, Weights,
 };

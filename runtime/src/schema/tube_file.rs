@@ -75,15 +75,16 @@ pub struct GainRecord {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DisturbanceRecord {
-    /// `PerStep` or `Rate`: how the vehicle file's w_max is read.
+    /// `PerStep`, `Rate` or `Zonotope`: how the vehicle file gives W.
     pub reading: String,
-    /// w_max of the vehicle file.
+    /// w_max of the vehicle file (`Zonotope`: the box-hull half-widths of its W).
     pub w_max: Vec<f64>,
     /// Lower corner of W_d's box hull.
     pub w_lo: Vec<f64>,
     /// Upper corner of W_d's box hull.
     pub w_hi: Vec<f64>,
-    /// The exact W_d = G [−1, 1]^6 the engine uses: G (6 × 6; Γ diag(w_max) for `Rate`).
+    /// The exact W_d = G [−1, 1]^m the engine uses: G (6 × m; diag(w_max) for `PerStep`,
+    /// Γ diag(w_max) for `Rate`, the generators split by the gain's blocks for `Zonotope`).
     pub generators: Vec<Vec<f64>>,
 }
 
@@ -112,6 +113,26 @@ pub struct HRows {
     /// Row names (same length as `b`, or empty).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub names: Vec<String>,
+}
+
+impl HRows {
+    /// The first row with aᵢ x > bᵢ + tol·max(|bᵢ|, 1), if any (`x` has the rows' length). A
+    /// NaN anywhere violates the row.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    pub fn violated(&self, x: &[f64], tol: f64) -> Option<usize> {
+        self.a.iter().zip(&self.b).position(|(a, &b)| {
+            let ax: f64 = a.iter().zip(x).map(|(p, q)| p * q).sum();
+            !(ax <= b + tol * b.abs().max(1.0))
+        })
+    }
+
+    /// The name of row `i` (`row i` without names).
+    pub fn name(&self, i: usize) -> String {
+        self.names
+            .get(i)
+            .cloned()
+            .unwrap_or_else(|| format!("row {i}"))
+    }
 }
 
 /// A constraint set: state rows, input rows and the input-rate box (untightened in
@@ -357,11 +378,11 @@ impl SchemaFile for TubeFile {
             ));
         }
         let c = Check("disturbance.");
-        if self.disturbance.reading != "PerStep" && self.disturbance.reading != "Rate" {
+        if super::Reading::from_name(&self.disturbance.reading).is_none() {
             return Err(SchemaError::invalid(
                 "disturbance.reading",
                 format!(
-                    "is {:?}, expected \"PerStep\" or \"Rate\"",
+                    "is {:?}, expected \"PerStep\", \"Rate\" or \"Zonotope\"",
                     self.disturbance.reading
                 ),
             ));
@@ -369,7 +390,14 @@ impl SchemaFile for TubeFile {
         c.vector("w_max", &self.disturbance.w_max, n)?;
         c.vector("w_lo", &self.disturbance.w_lo, n)?;
         c.vector("w_hi", &self.disturbance.w_hi, n)?;
-        c.matrix("generators", &self.disturbance.generators, n, n)?;
+        let wc = self.disturbance.generators.first().map_or(0, Vec::len);
+        if wc == 0 {
+            return Err(SchemaError::invalid(
+                "disturbance.generators",
+                "has no generator",
+            ));
+        }
+        c.matrix("generators", &self.disturbance.generators, n, wc)?;
         let c = Check("bound.");
         if self.bound.mode != "componentwise" && self.bound.mode != "paper" {
             return Err(SchemaError::invalid(

@@ -4,6 +4,7 @@
 //! Parsing errors carry RON's line and column; a value that parses but is out of range is
 //! reported with the field's path and the line and column where that field is written.
 
+use super::Disturbance;
 use crate::model::{BicycleModel, Envelope, VehicleError, VehicleParams};
 use serde::{Deserialize, Serialize};
 
@@ -41,15 +42,6 @@ pub struct InputsFile<T> {
     pub beta_yf: T,
     /// Rear longitudinal force β_r.
     pub beta_r: T,
-}
-
-/// How the disturbance bound w_max is to be read (SPEC §6).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub enum Disturbance {
-    /// |w_k| ≤ w_max per step: W_d is the box itself.
-    PerStep(Vec<f64>),
-    /// A constant continuous-time disturbance |w| ≤ w_max over each step: W_d = Γ W.
-    Rate(Vec<f64>),
 }
 
 /// LQR weights of one block (diagonals of positive definite Q_K and R_K).
@@ -132,7 +124,7 @@ pub struct VehicleFile {
     pub inputs: InputsFile<Interval>,
     /// Input rate bounds ΔU: |u_k − u_{k−1}| per step.
     pub input_rates: InputsFile<f64>,
-    /// Disturbance bound and its reading.
+    /// The disturbance set W and its reading.
     pub disturbance: Disturbance,
     /// Tube gain design.
     pub tube_gain: TubeGain,
@@ -263,26 +255,9 @@ impl VehicleFile {
         for (name, v) in rates {
             positive(vec!["input_rates", name], v)?;
         }
-        let (Disturbance::PerStep(w) | Disturbance::Rate(w)) = &self.disturbance;
-        if w.len() != 6 {
-            return bad(
-                vec!["disturbance"],
-                format!(
-                    "disturbance: needs 6 entries (one per state), has {}",
-                    w.len()
-                ),
-            );
-        }
-        if let Some(i) = w.iter().position(|x| !x.is_finite() || *x < 0.0) {
-            return bad(
-                vec!["disturbance"],
-                format!(
-                    "disturbance: entry {i} ({}) must be finite and non-negative, is {}",
-                    crate::model::STATE_NAMES[i],
-                    w[i]
-                ),
-            );
-        }
+        self.disturbance
+            .check()
+            .or_else(|m| bad(vec!["disturbance"], m))?;
         let check_weights = |block: &'static str,
                              wts: &Weights,
                              nq: usize,
