@@ -13,6 +13,7 @@
 pub mod cli;
 pub mod export;
 pub mod family;
+pub mod identify;
 pub mod io;
 pub mod plot;
 pub mod polytope;

@@ -24,7 +24,7 @@ fn scenario(name: &str) -> Scenario {
 }
 
 fn summary(ctx: &Context, c: Controller, trials: usize) -> ControllerSummary {
-    let runs = run_trials(ctx, &[c], trials, false).unwrap();
+    let runs = run_trials(ctx, &[c], trials, false, None).unwrap();
     ControllerSummary::of(&runs.iter().collect::<Vec<_>>())
 }
 
@@ -212,6 +212,7 @@ fn full(name: &str, trials: usize) -> (ControllerSummary, ControllerSummary) {
         &[Controller::Robust, Controller::Nominal],
         trials,
         false,
+        None,
     )
     .unwrap();
     let of = |c| {

@@ -7,6 +7,7 @@
 mod error;
 mod export;
 mod family;
+mod identify;
 mod model;
 mod mrpi;
 mod plot;
@@ -52,6 +53,9 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// A verified set file for another controller: a self-contained C99 header.
     Export(export::ExportArgs),
+    /// The disturbance set W from driving logs (one-step prediction errors), with its
+    /// confidence; writes the vehicle file with the identified W.
+    Identify(identify::IdentifyArgs),
 }
 
 /// Run a parsed command line, writing human output to `out`.
@@ -68,6 +72,7 @@ pub fn run(cli: Cli, out: &mut dyn std::io::Write) -> Result<(), CliError> {
         Some(Command::Family(args)) => family::run(args, out).map(|_| ()),
         Some(Command::Simulate(args)) => simulate::run(args, out).map(|_| ()),
         Some(Command::Export(args)) => export::run(args, out),
+        Some(Command::Identify(args)) => identify::run(args, out).map(|_| ()),
     }
 }
 

@@ -33,6 +33,9 @@ pub struct SimulateArgs {
     /// Output directory (default: `out/<scenario name>`).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
+    /// Also write every run as a driving log (docs/logs.md) into this directory.
+    #[arg(long)]
+    pub log: Option<PathBuf>,
 }
 
 /// `--controller`.
@@ -181,7 +184,7 @@ pub fn run(args: SimulateArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, 
         ctx.robust_set.ts()
     )?;
     let started = Instant::now();
-    let runs = run_trials(&ctx, &controllers, trials, true)
+    let runs = run_trials(&ctx, &controllers, trials, true, args.log.as_deref())
         .map_err(|e| scenario_error(&args.scenario, e))?;
     let wall = started.elapsed().as_secs_f64();
     let s = &ctx.settings;
@@ -265,6 +268,9 @@ pub fn run(args: SimulateArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, 
     }
     for p in &written {
         writeln!(out, "wrote {}", p.display())?;
+    }
+    if let Some(dir) = &args.log {
+        writeln!(out, "wrote {} logs into {}", runs.len(), dir.display())?;
     }
     Ok(dir)
 }

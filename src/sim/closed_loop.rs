@@ -12,6 +12,7 @@
 
 use super::clearance::{inside, signed_distance};
 use super::containment::Containment;
+use super::maneuver::TrialSetup;
 use super::planner::{generators_of, FamilyRuns, Planner};
 use super::plant::{PacejkaPlant, PlantParams};
 use super::scenario::{Friction, PlantChoice, ReplanFrom, Scenario};
@@ -71,6 +72,8 @@ pub struct Realisation {
     pub w: Vec<Vec<f64>>,
     /// True μ at step k (position-dependent friction is evaluated during the run).
     pub mu: Vec<f64>,
+    /// The trial's manoeuvre, obstacles, start and speed profile.
+    pub setup: TrialSetup,
 }
 
 /// Per-step record of a run.
@@ -140,6 +143,8 @@ pub struct RunResult {
     pub min_clearance: f64,
     /// Per obstacle, the smallest signed distance.
     pub clearances: Vec<f64>,
+    /// The trial's manoeuvre, when the scenario draws them.
+    pub maneuver: Option<&'static str>,
     /// max |e_y| of the CoG (m).
     pub max_abs_e_y: f64,
     /// Steps simulated.
@@ -283,7 +288,11 @@ impl Context {
                     .collect()
             }
         };
-        Realisation { w, mu }
+        Realisation {
+            w,
+            mu,
+            setup: self.scenario.trial_setup(trial),
+        }
     }
 
     fn in_nominal_sets(s: &TubeSet, xi_bar: &[f64; 6], u_bar: &[f64; 3]) -> bool {
@@ -322,14 +331,15 @@ impl Context {
         keep_trace: bool,
     ) -> Result<RunResult, SimError> {
         let sc = &self.scenario;
+        let setup = &real.setup;
         let mut planner = self.planner(controller)?;
         let ts = self.robust_set.ts();
         let xi0 = [
             0.0,
-            sc.initial.speed,
+            setup.initial.speed,
             0.0,
-            sc.initial.e_psi,
-            sc.initial.e_y,
+            setup.initial.e_psi,
+            setup.initial.e_y,
             0.0,
         ];
         let mut plant = Plant::new(sc.plant, self.plant, planner.set(), &xi0);
@@ -346,7 +356,8 @@ impl Context {
             road_departure: false,
             aborted: None,
             min_clearance: f64::INFINITY,
-            clearances: vec![f64::INFINITY; sc.obstacles.len()],
+            clearances: vec![f64::INFINITY; setup.obstacles.len()],
+            maneuver: setup.kind.map(|k| k.name()),
             max_abs_e_y: 0.0,
             steps: 0,
             contained: 0,
@@ -369,7 +380,7 @@ impl Context {
         let check = |r: &mut RunResult, xi: &[f64; 6]| {
             // the CoG lies p behind the CoP along the body axis
             let (s, ey) = (xi[5] - p_cop * xi[3].cos(), xi[4] - p_cop * xi[3].sin());
-            for (i, o) in sc.obstacles.iter().enumerate() {
+            for (i, o) in setup.obstacles.iter().enumerate() {
                 r.collision |= inside(o, s, ey);
                 let d = signed_distance(o, s, ey);
                 r.clearances[i] = r.clearances[i].min(d);
@@ -403,7 +414,7 @@ impl Context {
             mu_true.push(mu);
             // μ̂ reads the true μ `delay` steps ago
             let mu_hat = mu_true[k.saturating_sub(delay)];
-            let v_ref = super::scenario::reference_speed(&sc.speed_profile, t);
+            let v_ref = super::scenario::reference_speed(&setup.speed_profile, t);
             if let Some(v) = v_ref {
                 r.max_speed_error = r.max_speed_error.max((xi[1] - v).abs());
             }
@@ -431,7 +442,7 @@ impl Context {
                 if let Some(v) = v_ref {
                     planner.set_reference_speed(v)?;
                 }
-                let visible: Vec<_> = sc
+                let visible: Vec<_> = setup
                     .obstacles
                     .iter()
                     .filter(|o| o.appear_s <= t)

@@ -25,7 +25,8 @@ fn road_and_obstacles(ctx: &Context, s_range: (f64, f64)) -> Vec<Shape> {
         ),
         line("", Role::Envelope, vec![(s_range.0, lo), (s_range.1, lo)]),
     ];
-    for (i, o) in ctx.scenario.obstacles.iter().enumerate() {
+    // trial 0's layout: the one the traced runs drove (trials may draw their own)
+    for (i, o) in ctx.scenario.trial_setup(0).obstacles.iter().enumerate() {
         let points = (0..72)
             .map(|k| {
                 let t = k as f64 * std::f64::consts::TAU / 72.0;

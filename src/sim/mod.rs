@@ -3,7 +3,8 @@
 //!
 //! - [`plant`], [`tyre`], [`force_control`]: the four-wheel Pacejka plant and its low-level
 //!   force controller; [`road`]: the centre line.
-//! - [`scenario`]: the scenario file; [`noise`]: the seeded draws.
+//! - [`scenario`]: the scenario file; [`noise`]: the seeded draws; [`maneuver`]: randomised
+//!   manoeuvres per trial.
 //! - [`closed_loop`]: one run (MPC every N steps, ancillary law every step) and its metrics;
 //!   [`containment`]: exact e ∈ Z; [`clearance`]: distances to the obstacles.
 //! - [`monte_carlo`]: trials in parallel and the summary; [`report`]: `summary.json`,
@@ -14,6 +15,8 @@ pub mod closed_loop;
 pub mod containment;
 pub mod figures;
 pub mod force_control;
+pub mod log_writer;
+pub mod maneuver;
 pub mod monte_carlo;
 pub mod noise;
 pub mod planner;
@@ -38,4 +41,7 @@ pub enum SimError {
     /// The MPC refused its settings or inputs.
     #[error("{0}")]
     Mpc(tubesynth_runtime::MpcError),
+    /// A log could not be written.
+    #[error("log: {0}")]
+    Log(String),
 }

@@ -4,10 +4,13 @@
 //! so the controllers are compared on identical disturbances and friction.
 
 use super::closed_loop::{Context, Controller, MemberRun, RunResult};
+use super::log_writer::{log_csv, log_path};
 use super::SimError;
+use crate::io::write_atomic;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
+use std::path::Path;
 
 /// Median, 99th percentile and maximum.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -141,7 +144,8 @@ impl ControllerSummary {
             xs.filter(|x| x.is_finite())
                 .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.min(x))))
         };
-        let n_obs = runs.first().map_or(0, |r| r.clearances.len());
+        // trials may draw their own obstacles: per index, over the trials that have it
+        let n_obs = runs.iter().map(|r| r.clearances.len()).max().unwrap_or(0);
         let times: Vec<f64> = runs
             .iter()
             .flat_map(|r| r.solve_ms.iter().copied())
@@ -156,7 +160,7 @@ impl ControllerSummary {
             road_departures: runs.iter().filter(|r| r.road_departure).count(),
             min_clearance: finite_min(&mut runs.iter().map(|r| r.min_clearance)),
             min_clearance_per_obstacle: (0..n_obs)
-                .map(|i| finite_min(&mut runs.iter().map(|r| r.clearances[i])))
+                .map(|i| finite_min(&mut runs.iter().filter_map(|r| r.clearances.get(i).copied())))
                 .collect(),
             max_abs_e_y: runs.iter().map(|r| r.max_abs_e_y).fold(0.0, f64::max),
             tube_containment: frac(runs.iter().map(|r| r.contained).sum(), steps),
@@ -182,12 +186,14 @@ impl ControllerSummary {
 }
 
 /// Run `trials` trials of every controller in `controllers`, keeping the full trace of
-/// trial 0. Results are ordered by trial, then controller.
+/// trial 0; with `log_dir`, every run is also written there as a driving log
+/// ([`super::log_writer`]). Results are ordered by trial, then controller.
 pub fn run_trials(
     ctx: &Context,
     controllers: &[Controller],
     trials: usize,
     progress: bool,
+    log_dir: Option<&Path>,
 ) -> Result<Vec<RunResult>, SimError> {
     let bar = if progress {
         let b = ProgressBar::new((trials * controllers.len()) as u64);
@@ -200,6 +206,10 @@ pub fn run_trials(
     } else {
         ProgressBar::hidden()
     };
+    if let Some(dir) = log_dir {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| SimError::Log(format!("{}: cannot create: {e}", dir.display())))?;
+    }
     let per_trial: Result<Vec<Vec<RunResult>>, SimError> = (0..trials)
         .into_par_iter()
         .map(|i| {
@@ -207,9 +217,17 @@ pub fn run_trials(
             controllers
                 .iter()
                 .map(|&c| {
-                    let r = ctx.run(c, i, &real, i == 0);
+                    let mut r = ctx.run(c, i, &real, i == 0 || log_dir.is_some())?;
+                    if let (Some(dir), Some(text)) = (log_dir, log_csv(ctx, &r)) {
+                        let path = log_path(dir, &r);
+                        write_atomic(&path, &text)
+                            .map_err(|e| SimError::Log(format!("{}: {e}", path.display())))?;
+                        if i != 0 {
+                            r.trace = None;
+                        }
+                    }
                     bar.inc(1);
-                    r
+                    Ok(r)
                 })
                 .collect()
         })

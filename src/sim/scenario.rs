@@ -2,6 +2,7 @@
 //! horizon of one closed-loop experiment. `docs/results.md` documents every key; the shipped
 //! files in `examples/scenarios/` say in comments which choices the paper left open.
 
+use super::maneuver::{Maneuvers, TrialSetup};
 use super::road::Road;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -65,6 +66,10 @@ pub struct Scenario {
     /// members), made from `vehicle` as its template or read from a family file.
     #[serde(default)]
     pub family: Option<FamilySource>,
+    /// Draw each trial's manoeuvre, speed and obstacles ([`super::maneuver`]) instead of the
+    /// fixed `obstacles`, `initial` and `speed_profile`.
+    #[serde(default)]
+    pub maneuvers: Option<Maneuvers>,
 }
 
 /// Where a scenario's tube family comes from.
@@ -353,6 +358,19 @@ fn invalid(field: &str, problem: impl Into<String>) -> ScenarioError {
 }
 
 impl Scenario {
+    /// What trial `i` drives: its drawn manoeuvre, or the scenario's fixed layout.
+    pub fn trial_setup(&self, i: usize) -> TrialSetup {
+        match &self.maneuvers {
+            Some(m) => m.trial(self.seed, i),
+            None => TrialSetup {
+                kind: None,
+                obstacles: self.obstacles.clone(),
+                initial: self.initial,
+                speed_profile: self.speed_profile.clone(),
+            },
+        }
+    }
+
     /// Parse RON text.
     pub fn parse(text: &str) -> Result<Self, ScenarioError> {
         let s: Scenario = ron::from_str(text).map_err(|e| ScenarioError::Parse(e.to_string()))?;
@@ -449,6 +467,9 @@ impl Scenario {
         }
         if self.trials == 0 {
             return Err(invalid("trials", "must be at least 1"));
+        }
+        if let Some(m) = &self.maneuvers {
+            m.validate().map_err(|e| invalid("maneuvers", e))?;
         }
         self.mpc
             .settings()
