@@ -208,14 +208,20 @@ fn block_basis(states: &[usize], gamma: &M6, res: &Residuals, use_: &[usize]) ->
             return None;
         }
         let inv = t.clone().try_inverse()?;
-        let mut w = vec![0.0f64; nb];
-        for &k in use_ {
-            let eb = nalgebra::DVector::from_fn(nb, |i, _| res.e[k][states[i]]);
-            let c = &inv * eb;
-            for i in 0..nb {
-                w[i] = w[i].max(c[i].abs());
-            }
-        }
+        let w = use_
+            .par_iter()
+            .fold(
+                || [0.0f64; 6],
+                |mut w, &k| {
+                    for (i, wi) in w.iter_mut().enumerate().take(nb) {
+                        let c: f64 = (0..nb).map(|j| inv[(i, j)] * res.e[k][states[j]]).sum();
+                        *wi = wi.max(c.abs());
+                    }
+                    w
+                },
+            )
+            .reduce(|| [0.0; 6], |a, b| std::array::from_fn(|i| a[i].max(b[i])));
+        let w = &w[..nb];
         Some(det * w.iter().map(|x| 2.0 * x).product::<f64>())
     };
     let mut best = (f64::INFINITY, DMatrix::identity(nb, nb));

@@ -204,7 +204,7 @@ fn columns(file: &str, header: &csv::ByteRecord) -> Result<(Columns, Vec<String>
 
 /// One row as read: the sample, or why it is bad (column, problem).
 enum Read {
-    Good(Sample, Option<Vec<u8>>),
+    Good(Sample),
     Bad(String, String),
 }
 
@@ -243,9 +243,107 @@ fn read_row(c: &Columns, r: &csv::ByteRecord) -> Read {
         })
     })();
     match sample {
-        Ok(s) => Read::Good(s, c.trial.map(|i| r.get(i).unwrap_or(b"").to_vec())),
+        Ok(s) => Read::Good(s),
         Err((col, problem)) => Read::Bad(col, problem),
     }
+}
+
+/// A row of a chunk: its line, what was read, and its trial label (an index into the chunk's
+/// label table).
+struct ChunkRow {
+    line: u64,
+    read: Read,
+    label: u32,
+}
+
+/// The rows of one chunk of the body (whole lines), and its distinct labels in order.
+type Chunk = (Vec<ChunkRow>, Vec<Vec<u8>>);
+
+/// Parse the lines of `body`, the first of which is line `first_line` of the file.
+fn parse_chunk(
+    file: &str,
+    body: &[u8],
+    first_line: u64,
+    c: &Columns,
+) -> Result<Chunk, IdentifyError> {
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(false)
+        .from_reader(body);
+    let mut record = csv::ByteRecord::new();
+    let (mut rows, mut labels) = (Vec::with_capacity(body.len() / 96), Vec::<Vec<u8>>::new());
+    loop {
+        match reader.read_byte_record(&mut record) {
+            Ok(true) => {}
+            Ok(false) => break,
+            Err(e) => {
+                let line = e
+                    .position()
+                    .map_or(first_line, |p| first_line + p.line() - 1);
+                return Err(IdentifyError::Row {
+                    file: file.into(),
+                    line,
+                    problem: match e.kind() {
+                        csv::ErrorKind::UnequalLengths {
+                            len, expected_len, ..
+                        } => format!("has {len} fields, the header has {expected_len}"),
+                        _ => e.to_string(),
+                    },
+                });
+            }
+        }
+        let line = record
+            .position()
+            .map_or(first_line, |p| first_line + p.line() - 1);
+        let label = c.trial.map_or(&b""[..], |i| record.get(i).unwrap_or(b""));
+        if labels
+            .last()
+            .is_none_or(|l: &Vec<u8>| l.as_slice() != label)
+        {
+            labels.push(label.to_vec());
+        }
+        rows.push(ChunkRow {
+            line,
+            read: read_row(c, &record),
+            label: (labels.len() - 1) as u32,
+        });
+    }
+    Ok((rows, labels))
+}
+
+/// Cut the body into about `n` pieces of whole lines, with the file line each starts at (the
+/// body starts at line 2). A body with quotes is one piece: a quoted field may hold a newline.
+fn pieces(body: &[u8], n: usize) -> Vec<(&[u8], u64)> {
+    if n <= 1 || body.len() < 1 << 16 || body.contains(&b'"') {
+        return vec![(body, 2)];
+    }
+    let mut cuts = vec![0];
+    for k in 1..n {
+        let at = body.len() * k / n;
+        let next = body[at..]
+            .iter()
+            .position(|&b| b == b'\n')
+            .map_or(body.len(), |p| at + p + 1);
+        if next > *cuts.last().expect("one cut") && next < body.len() {
+            cuts.push(next);
+        }
+    }
+    cuts.push(body.len());
+    let spans: Vec<&[u8]> = cuts.windows(2).map(|w| &body[w[0]..w[1]]).collect();
+    let newlines: Vec<u64> = spans
+        .par_iter()
+        .map(|s| s.iter().filter(|&&b| b == b'\n').count() as u64)
+        .collect();
+    let mut line = 2;
+    spans
+        .into_iter()
+        .zip(newlines)
+        .map(|(s, nl)| {
+            let first = line;
+            line += nl;
+            (s, first)
+        })
+        .collect()
 }
 
 /// A stretch of good rows of one trial without a break: (first row, one past the last).
@@ -257,79 +355,87 @@ pub fn parse_log(
     text: &[u8],
     settings: &LogSettings,
 ) -> Result<ParsedLog, IdentifyError> {
-    let mut reader = csv::ReaderBuilder::new()
+    let header_end = text
+        .iter()
+        .position(|&b| b == b'\n')
+        .map_or(text.len(), |p| p + 1);
+    let header = csv::ReaderBuilder::new()
         .has_headers(true)
-        .flexible(false)
-        .from_reader(text);
-    let csv_error = |e: csv::Error| match e.position() {
-        Some(p) => IdentifyError::Row {
+        .from_reader(&text[..header_end])
+        .byte_headers()
+        .map_err(|e| IdentifyError::File {
             file: file.into(),
-            line: p.line(),
-            problem: e.to_string(),
-        },
-        None => IdentifyError::File {
-            file: file.into(),
-            problem: e.to_string(),
-        },
-    };
-    let header = reader.byte_headers().map_err(csv_error)?.clone();
+            problem: format!("the header row: {e}"),
+        })?
+        .clone();
     let (cols, ignored_columns) = columns(file, &header)?;
-    let mut rows: Vec<Sample> = Vec::with_capacity(text.len() / 96);
-    let mut lines: Vec<u64> = Vec::with_capacity(text.len() / 96);
+    // the lines in parallel, then the trials in order
+    let chunks: Vec<Chunk> = pieces(&text[header_end..], 4 * rayon::current_num_threads())
+        .into_par_iter()
+        .map(|(body, first)| parse_chunk(file, body, first, &cols))
+        .collect::<Result<_, _>>()?;
+    let n_rows: usize = chunks.iter().map(|c| c.0.len()).sum();
+    let mut rows: Vec<Sample> = Vec::with_capacity(n_rows);
+    let mut lines: Vec<u64> = Vec::with_capacity(n_rows);
     // trials as (label, runs of rows without a break)
     let mut trials: Vec<(String, Vec<Run>)> = Vec::new();
-    let mut label: Option<Vec<u8>> = None;
+    let mut label: Option<&[u8]> = None;
     let mut open = false; // the last run of the last trial may still grow
-    let (mut bad_rows, mut record) = (0usize, csv::ByteRecord::new());
+    let mut bad_rows = 0usize;
     let default_label = Path::new(file)
         .file_stem()
         .map_or(file.to_string(), |s| s.to_string_lossy().into_owned());
-    while reader.read_byte_record(&mut record).map_err(csv_error)? {
-        let line = record.position().map_or(0, |p| p.line());
-        let bad = |column: String, problem: String| IdentifyError::Data {
-            file: file.into(),
-            line,
-            column,
-            problem,
-        };
-        let (sample, this_label) = match read_row(&cols, &record) {
-            Read::Good(s, l) => (s, l),
-            Read::Bad(..) if settings.skip_bad_rows => {
-                bad_rows += 1;
-                open = false;
-                continue;
-            }
-            Read::Bad(col, problem) => return Err(bad(col, problem)),
-        };
-        if trials.is_empty() || this_label != label {
-            label = this_label;
-            let name = label.as_ref().map_or(default_label.clone(), |l| {
-                String::from_utf8_lossy(l).into_owned()
-            });
-            trials.push((name, Vec::new()));
-            open = false;
-        } else if open {
-            let last = rows[rows.len() - 1].t;
-            // t is finite here: a plain comparison
-            if sample.t <= last {
-                let problem = format!("t = {} does not increase (previous row {last})", sample.t);
-                if !settings.skip_bad_rows {
-                    return Err(bad("t".into(), problem));
+    for (chunk_rows, labels) in &chunks {
+        for r in chunk_rows {
+            let bad = |column: String, problem: String| IdentifyError::Data {
+                file: file.into(),
+                line: r.line,
+                column,
+                problem,
+            };
+            let sample = match &r.read {
+                Read::Good(s) => *s,
+                Read::Bad(..) if settings.skip_bad_rows => {
+                    bad_rows += 1;
+                    open = false;
+                    continue;
                 }
-                bad_rows += 1;
+                Read::Bad(col, problem) => return Err(bad(col.clone(), problem.clone())),
+            };
+            let this_label = labels[r.label as usize].as_slice();
+            if trials.is_empty() || Some(this_label) != label {
+                label = Some(this_label);
+                let name = if cols.trial.is_some() {
+                    String::from_utf8_lossy(this_label).into_owned()
+                } else {
+                    default_label.clone()
+                };
+                trials.push((name, Vec::new()));
                 open = false;
-                continue;
+            } else if open {
+                let last = rows[rows.len() - 1].t;
+                // t is finite here: a plain comparison
+                if sample.t <= last {
+                    let problem =
+                        format!("t = {} does not increase (previous row {last})", sample.t);
+                    if !settings.skip_bad_rows {
+                        return Err(bad("t".into(), problem));
+                    }
+                    bad_rows += 1;
+                    open = false;
+                    continue;
+                }
             }
+            let runs = &mut trials.last_mut().expect("a trial is open").1;
+            if open {
+                runs.last_mut().expect("an open run").1 += 1;
+            } else {
+                runs.push((rows.len(), rows.len() + 1));
+                open = true;
+            }
+            rows.push(sample);
+            lines.push(r.line);
         }
-        let runs = &mut trials.last_mut().expect("a trial is open").1;
-        if open {
-            runs.last_mut().expect("an open run").1 += 1;
-        } else {
-            runs.push((rows.len(), rows.len() + 1));
-            open = true;
-        }
-        rows.push(sample);
-        lines.push(line);
     }
     if rows.is_empty() {
         return Err(IdentifyError::File {
