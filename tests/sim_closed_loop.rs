@@ -83,7 +83,11 @@ fn a_disturbance_outside_w_leaves_the_tube_and_the_check_sees_it() {
     let s = summary(&ctx, Controller::Robust, 4);
     assert!(s.tube_containment < 0.99, "{s:?}");
     assert!(s.reanchors > 0, "{s:?}");
-    assert_eq!((s.guaranteed_steps, s.guaranteed_containment), (0, None));
+    // the monitor sees w leave W: only the re-anchored steps themselves (e = 0) are covered
+    assert!(s.void_steps.disturbance_outside > 0, "{s:?}");
+    assert!(s.guaranteed_steps <= s.reanchors + 4, "{s:?}");
+    assert_eq!(s.guaranteed_containment, Some(1.0), "{s:?}");
+    assert_eq!(s.soundness_failures, 0);
 }
 
 #[test]

@@ -16,12 +16,16 @@ mod ancillary;
 pub mod certificate;
 pub mod family;
 pub mod model;
+pub mod monitor;
 pub mod mpc;
 pub mod schema;
 mod tube_set;
 
 pub use ancillary::{AncillaryInput, CLIP_TOLERANCE};
 pub use family::{MemberId, Schedule, ScheduledPlan, Scheduler, TubeFamily};
+pub use monitor::{
+    Monitor, MonitorSettings, MonitorStatus, StepObservation, StepVerdict, VoidReason,
+};
 pub use mpc::{
     Mpc, MpcError, MpcSettings, Obstacle, Plan, PlanStatus, QpSolver, SqpMode, WarmStart,
 };

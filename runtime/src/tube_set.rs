@@ -8,9 +8,11 @@
 
 use crate::certificate::{check_file, FileCertificate};
 use crate::model::{discretise, BicycleModel, Discrete, VehicleParams};
+use crate::monitor::TubeMembership;
 use crate::schema::{FileFormat, SchemaError, SchemaFile, TubeFile};
 use nalgebra::{DMatrix, DVector, SMatrix};
 use std::path::Path;
+use std::sync::OnceLock;
 
 /// A tube set ready for control: Ξ̄, Ū, ΔU, K, s_Z, y_Z and the prediction model f_d, from a
 /// file that has passed the certificate check.
@@ -46,6 +48,8 @@ pub struct TubeSet {
     pub(crate) rate: [f64; 3],
     pub(crate) s_z: f64,
     pub(crate) y_z: f64,
+    /// The exact e ∈ Z test, built at its first use and shared by the clones made after.
+    pub(crate) membership: OnceLock<Result<TubeMembership, String>>,
 }
 
 fn box_of(field: &str, a: &[Vec<f64>], b: &[f64]) -> Result<([f64; 3], [f64; 3]), SchemaError> {
@@ -125,6 +129,7 @@ impl TubeSet {
             actuator_lo,
             actuator_hi,
             rate,
+            membership: OnceLock::new(),
         })
     }
 
@@ -224,6 +229,15 @@ impl TubeSet {
     /// Nominal speed v̄, m/s.
     pub fn v_nominal(&self) -> f64 {
         self.file.model.v_nominal
+    }
+
+    /// The exact test e ∈ Z ([`TubeMembership`]: the simulator's and the monitor's), built on
+    /// first use (about 20 small LPs) and shared by clones of this set made afterwards.
+    pub fn membership(&self) -> Result<&TubeMembership, String> {
+        self.membership
+            .get_or_init(|| TubeMembership::new(self))
+            .as_ref()
+            .map_err(Clone::clone)
     }
 
     /// Whether ξ satisfies every row of Ξ̄ to `tol` (absolute): state_a ξ ≤ state_b + tol.

@@ -36,6 +36,10 @@ pub struct SimulateArgs {
     /// Also write every run as a driving log (docs/logs.md) into this directory.
     #[arg(long)]
     pub log: Option<PathBuf>,
+    /// Let the run-time monitor restart the guarantee at every step whose e ∈ Z it confirms,
+    /// not only at re-anchorings (docs/runtime.md, "The monitor").
+    #[arg(long)]
+    pub monitor_restart: bool,
 }
 
 /// `--controller`.
@@ -165,6 +169,7 @@ pub fn run(args: SimulateArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, 
     let trials = sc.trials;
     let family = load_family(&args.scenario, &sc, &dir, out)?;
     let mut ctx = Context::new(sc, set).map_err(|e| scenario_error(&args.scenario, e))?;
+    ctx.monitor_settings.restart_on_containment = args.monitor_restart;
     if let Some((family, label)) = family {
         writeln!(
             out,

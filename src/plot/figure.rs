@@ -13,6 +13,8 @@ pub enum Role {
     Iterate,
     /// The k-th line series of a panel.
     Series(usize),
+    /// A stretch where a guarantee does not hold (light bands behind the data).
+    Void,
 }
 
 /// How a shape is drawn.

@@ -16,6 +16,8 @@ pub(super) fn colour(role: Role) -> RGBColor {
         Role::Tightened => RGBColor(31, 119, 180),
         Role::Tube => RGBColor(230, 110, 20),
         Role::Iterate => RGBColor(90, 60, 160),
+        // Okabe–Ito reddish purple: apart from the series colours for colour-blind readers
+        Role::Void => RGBColor(204, 121, 167),
         Role::Series(k) => {
             const P: [RGBColor; 6] = [
                 RGBColor(31, 119, 180),
@@ -34,6 +36,7 @@ fn fill_opacity(role: Role) -> f64 {
     match role {
         Role::Envelope => 0.18,
         Role::Tightened => 0.22,
+        Role::Void => 0.16,
         _ => 0.55,
     }
 }

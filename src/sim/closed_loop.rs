@@ -20,13 +20,11 @@ use super::SimError;
 use nalgebra::DMatrix;
 use tubesynth_runtime::family::TubeFamily;
 use tubesynth_runtime::model::{Input, State};
-use tubesynth_runtime::{MpcSettings, PlanStatus, TubeSet};
+use tubesynth_runtime::monitor::{MonitorStats, StepObservation};
+use tubesynth_runtime::{MonitorSettings, MonitorStatus, MpcSettings, PlanStatus, TubeSet};
 
 /// A plan's slack at or below this (it is normalised by each row's half-width) counts as zero.
 pub const SLACK_ZERO: f64 = 1e-6;
-
-/// Relative tolerance of the checks ξ̄ ∈ Ξ̄ and ū ∈ Ū (the QP's accuracy is about 1e-8).
-pub const NOMINAL_TOL: f64 = 1e-6;
 
 /// Collisions and clearance are checked this many times per tube step on the Pacejka plant.
 const CHECKS_PER_STEP: usize = 5;
@@ -105,6 +103,19 @@ pub struct Trace {
     pub slack: Vec<f64>,
     /// The step is covered by the guarantee (see the module docs).
     pub guaranteed: Vec<bool>,
+    /// The monitor's finding (tube controllers).
+    pub monitor: Vec<Option<TraceVerdict>>,
+}
+
+/// What the monitor said at a step, for `trace.csv` and the figures.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TraceVerdict {
+    /// The status for the coming steps.
+    pub status: MonitorStatus,
+    /// The gauge of w_k in W_d.
+    pub gauge: f64,
+    /// The state driving it.
+    pub gauge_state: usize,
 }
 
 /// Containment while one family member was active.
@@ -182,6 +193,8 @@ pub struct RunResult {
     pub path: Vec<(f64, f64)>,
     /// The full record (when asked for).
     pub trace: Option<Trace>,
+    /// The run-time monitor's counts (tube controllers).
+    pub monitor: Option<MonitorStats>,
 }
 
 /// Everything a run needs that does not change between trials.
@@ -200,6 +213,8 @@ pub struct Context {
     pub settings: MpcSettings,
     /// The scheduled family, if the scenario has one.
     pub family: Option<FamilyRuns>,
+    /// The run-time monitor's settings (every tube controller is monitored).
+    pub monitor_settings: MonitorSettings,
     w_generators: DMatrix<f64>,
     steps: usize,
     /// Proposition 2.5 applies: the plant is f_d and every w_k lies in W_d.
@@ -216,7 +231,8 @@ impl Context {
                 scenario.replan_every, settings.hp
             )));
         }
-        let containment = Containment::new(&set).map_err(SimError::Set)?;
+        // built once here: the clones the runs make share it
+        let containment = set.membership().map_err(SimError::Set)?.clone();
         let w_generators = generators_of(&set);
         let steps = (scenario.duration_s / set.ts()).round() as usize;
         let params = set.model().model.params;
@@ -227,6 +243,7 @@ impl Context {
             nominal_set: set.nominal_untightened(),
             plant: PlantParams::sedan(params),
             family: None,
+            monitor_settings: MonitorSettings::default(),
             robust_set: set,
             containment,
             settings,
@@ -295,27 +312,19 @@ impl Context {
         }
     }
 
-    fn in_nominal_sets(s: &TubeSet, xi_bar: &[f64; 6], u_bar: &[f64; 3]) -> bool {
-        let states_ok = (0..s.state_b().len()).all(|i| {
-            let v: f64 = (0..6).map(|j| s.state_a()[(i, j)] * xi_bar[j]).sum();
-            v <= s.state_b()[i] + NOMINAL_TOL * (1.0 + s.state_b()[i].abs())
-        });
-        let inputs_ok = (0..3).all(|j| {
-            let tol = NOMINAL_TOL * (1.0 + s.input_hi()[j].abs().max(s.input_lo()[j].abs()));
-            u_bar[j] >= s.input_lo()[j] - tol && u_bar[j] <= s.input_hi()[j] + tol
-        });
-        states_ok && inputs_ok
-    }
-
     /// The planner of `controller`.
     fn planner(&self, controller: Controller) -> Result<Planner<'_>, SimError> {
-        let single =
-            |set| Planner::single(set, &self.containment, &self.w_generators, &self.settings);
+        let monitor = |monitored: bool| monitored.then_some(&self.monitor_settings);
+        let single = |set, monitored| {
+            Planner::single(set, &self.w_generators, &self.settings, monitor(monitored))
+        };
         match (controller, &self.family) {
-            (Controller::Robust, _) => single(&self.robust_set),
-            (Controller::Nominal, None) => single(&self.nominal_set),
-            (Controller::Nominal, Some(f)) => Planner::scheduled(f, true, &self.settings),
-            (Controller::Family, Some(f)) => Planner::scheduled(f, false, &self.settings),
+            (Controller::Robust, _) => single(&self.robust_set, true),
+            (Controller::Nominal, None) => single(&self.nominal_set, false),
+            (Controller::Nominal, Some(f)) => Planner::scheduled(f, None, &self.settings),
+            (Controller::Family, Some(f)) => {
+                Planner::scheduled(f, Some(&self.monitor_settings), &self.settings)
+            }
             (Controller::Family, None) => Err(SimError::Scenario(
                 "the family controller needs the scenario's `family`".into(),
             )),
@@ -376,6 +385,7 @@ impl Context {
             max_speed_error: 0.0,
             path: Vec::with_capacity(self.steps),
             trace: keep_trace.then(Trace::default),
+            monitor: None,
         };
         let check = |r: &mut RunResult, xi: &[f64; 6]| {
             // the CoG lies p behind the CoP along the body axis
@@ -393,10 +403,9 @@ impl Context {
             (s, ey)
         };
         let mut plan: Option<tubesynth_runtime::Plan> = None;
+        // the road heading rate of each step of the plan in effect, as its f_d used it
+        let mut plan_preview: Vec<f64> = Vec::new();
         let (mut age, mut u_prev) = (0usize, [0.0; 3]);
-        // only a tube controller on f_d with w ∈ W_d has a guarantee to check
-        let applies = self.guarantee_applies && controller.has_tube();
-        let mut guaranteed = applies;
         let delay = (sc.mu_estimate_delay_s / ts).round() as usize;
         let mut mu_true = Vec::with_capacity(self.steps);
         let mut no_member = false;
@@ -418,26 +427,19 @@ impl Context {
             if let Some(v) = v_ref {
                 r.max_speed_error = r.max_speed_error.max((xi[1] - v).abs());
             }
-            // e ∈ Z, when a re-plan from ξ̄ already had to find out (the LP is the costly part)
-            let mut known_in_tube = None;
             let mut reanchored = false;
             if k % sc.replan_every == 0 {
                 let mut start = match (controller.has_tube(), sc.replan_from, &plan) {
                     (true, ReplanFrom::Nominal, Some(p)) => {
                         let xi_bar = p.states[age.min(p.states.len() - 1)];
-                        if contains(planner.containment(), &xi, &xi_bar)? {
-                            known_in_tube = Some(true);
+                        if planner.contains(&xi, &xi_bar)? {
                             xi_bar
                         } else {
                             reanchored = true;
-                            guaranteed = applies; // e = 0 again
                             xi
                         }
                     }
-                    _ => {
-                        guaranteed = applies;
-                        xi
-                    }
+                    _ => xi,
                 };
                 if let Some(v) = v_ref {
                     planner.set_reference_speed(v)?;
@@ -455,16 +457,12 @@ impl Context {
                 let re =
                     planner.replan(&xi, &mut start, mu_hat, bridge, &u_prev, &visible, &preview)?;
                 if re.switched {
-                    // ξ̄ := ξ: e = 0 ∈ Z_j, and member j's guarantee starts here
                     r.switches += usize::from(re.counted_switch);
-                    known_in_tube = Some(true);
-                    guaranteed = applies;
                 }
                 if re.switched || (re.no_member && re.plan.is_some()) {
                     // the model plant is the f_d of the member in charge
                     plant.use_model_of(planner.set());
                 }
-                // without a member nothing is guaranteed until one is entered
                 no_member = re.no_member;
                 if let Some(p) = re.plan {
                     // a re-anchoring happened only if a plan from ξ replaced the one in effect
@@ -474,56 +472,70 @@ impl Context {
                     if matches!(p.status, PlanStatus::Fallback(_)) {
                         r.fallbacks += 1;
                     }
-                    if no_member {
-                        known_in_tube = Some(true); // the nearest member's plan from ξ
-                    }
                     plan = Some(p);
+                    plan_preview = preview;
                     age = 0;
                 }
             }
             let member = planner.member();
-            if no_member {
-                r.no_member_steps += 1;
-                guaranteed = false;
-            }
+            r.no_member_steps += usize::from(no_member);
             let set = planner.set();
             let p = plan.as_ref().expect("planned at k = 0");
             let at = age.min(p.inputs.len() - 1);
-            let (xi_bar, u_bar) = (p.states[at], p.inputs[at]);
-            let e_in = match known_in_tube {
-                Some(inside) => inside,
-                None => contains(planner.containment(), &xi, &xi_bar)?,
-            };
+            let (xi_bar, u_bar, slack) = (p.states[at], p.inputs[at], p.slack);
+            // ξ̄_k = ξ_k: a plan from the measured state took over at this step
+            let anchored = age == 0 && xi_bar == xi;
+            let psi_dot_d = plan_preview.get(at).copied().unwrap_or(0.0);
             let e: [f64; 6] = std::array::from_fn(|i| xi[i] - xi_bar[i]);
-            r.max_box_ratio = r.max_box_ratio.max(planner.containment().box_ratio(&e));
-            r.steps += 1;
-            r.contained += usize::from(e_in);
-            let slack_zero = p.slack <= SLACK_ZERO;
-            r.positive_slack_steps += usize::from(!slack_zero);
-            r.max_slack = r.max_slack.max(p.slack);
-            let step_guaranteed = guaranteed;
-            if guaranteed {
-                r.guaranteed.0 += 1;
-                r.guaranteed.1 += usize::from(e_in);
-            }
-            if let Some(j) = member {
-                let m = &mut per_member[j];
-                m.0 += 1;
-                m.1 += usize::from(e_in);
-                m.2 += usize::from(guaranteed);
-                m.3 += usize::from(guaranteed && e_in);
-            }
-            // the conditions for e_{k+1} ∈ Z
-            guaranteed &= slack_zero && Self::in_nominal_sets(set, &xi_bar, &u_bar);
+            r.max_box_ratio = r.max_box_ratio.max(planner.box_ratio(&e)?);
+            r.positive_slack_steps += usize::from(slack > SLACK_ZERO);
+            r.max_slack = r.max_slack.max(slack);
             let u = if controller.has_tube() {
                 let a = set.ancillary(&u_bar, &xi, &xi_bar);
-                let clipped = a.clipped.iter().any(|c| *c);
-                r.clipped_steps += usize::from(clipped);
-                guaranteed &= !clipped;
+                r.clipped_steps += usize::from(a.clipped.iter().any(|c| *c));
                 a.u
             } else {
                 std::array::from_fn(|j| u_bar[j].clamp(set.actuator_lo()[j], set.actuator_hi()[j]))
             };
+            let g = planner.generators();
+            let w: [f64; 6] =
+                std::array::from_fn(|i| (0..g.ncols()).map(|j| g[(i, j)] * real.w[k][j]).sum());
+            plant.advance(&u, mu, &sc.road, ts, &mut |xi| {
+                check(&mut r, xi);
+            });
+            plant.disturb(&w);
+            let xi_next = plant.model_state();
+            // the monitor sees what a deployed one would: the measurements, the plan, u
+            let verdict = if xi_next.iter().all(|x| x.is_finite()) {
+                planner.observe(&StepObservation {
+                    xi,
+                    u,
+                    xi_next,
+                    xi_bar,
+                    u_bar,
+                    slack,
+                    psi_dot_d,
+                    reanchored: anchored,
+                })?
+            } else {
+                None
+            };
+            let e_in = match &verdict {
+                Some(v) => v.in_z,
+                None => planner.contains(&xi, &xi_bar)?,
+            };
+            let covered = verdict.as_ref().is_some_and(|v| v.guaranteed);
+            r.steps += 1;
+            r.contained += usize::from(e_in);
+            r.guaranteed.0 += usize::from(covered);
+            r.guaranteed.1 += usize::from(covered && e_in);
+            if let Some(j) = member {
+                let m = &mut per_member[j];
+                m.0 += 1;
+                m.1 += usize::from(e_in);
+                m.2 += usize::from(covered);
+                m.3 += usize::from(covered && e_in);
+            }
             if let Some(tr) = r.trace.as_mut() {
                 tr.t.push(t);
                 tr.actual.push(xi);
@@ -536,19 +548,18 @@ impl Context {
                 tr.v_ref.push(v_ref.unwrap_or(f64::NAN));
                 tr.mu.push(mu);
                 tr.mu_hat.push(mu_hat);
-                tr.slack.push(p.slack);
-                tr.guaranteed.push(step_guaranteed);
+                tr.slack.push(slack);
+                tr.guaranteed.push(covered);
+                tr.monitor.push(verdict.map(|v| TraceVerdict {
+                    status: v.status,
+                    gauge: v.gauge.value,
+                    gauge_state: v.gauge.state,
+                }));
             }
-            let g = planner.generators();
-            let w: [f64; 6] =
-                std::array::from_fn(|i| (0..g.ncols()).map(|j| g[(i, j)] * real.w[k][j]).sum());
-            plant.advance(&u, mu, &sc.road, ts, &mut |xi| {
-                check(&mut r, xi);
-            });
-            plant.disturb(&w);
             u_prev = u_bar;
             age += 1;
         }
+        r.monitor = planner.monitor_stats();
         if let Some(f) = &self.family {
             r.per_member = per_member
                 .iter()
@@ -568,11 +579,6 @@ impl Context {
         }
         Ok(r)
     }
-}
-
-fn contains(z: &Containment, xi: &[f64; 6], xi_bar: &[f64; 6]) -> Result<bool, SimError> {
-    let e = std::array::from_fn(|i| xi[i] - xi_bar[i]);
-    z.contains(&e).map_err(SimError::Set)
 }
 
 /// The plant of a run.

@@ -74,6 +74,54 @@ fn radii<'a>(ctx: &'a Context, tr: &Trace) -> Vec<&'a [f64]> {
         .collect()
 }
 
+/// The stretches of a trace (as (from, to) in the coordinate `x` of each step) during which the
+/// monitor's guarantee was void: the steps whose e_k it did not cover.
+fn void_stretches(tr: &Trace, x: impl Fn(usize) -> f64) -> Vec<(f64, f64)> {
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    let mut open: Option<f64> = None;
+    for k in 0..tr.t.len() {
+        let void = tr.monitor.get(k).copied().flatten().is_some() && !tr.guaranteed[k];
+        match (void, open) {
+            (true, None) => open = Some(x(k)),
+            (false, Some(a)) => {
+                out.push((a, x(k)));
+                open = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(a) = open {
+        out.push((a, x(tr.t.len() - 1)));
+    }
+    out
+}
+
+/// Grey bands over `stretches`, spanning the y-range of `shapes`, put behind them.
+fn shade(shapes: &mut Vec<Shape>, stretches: &[(f64, f64)]) {
+    let ys = shapes.iter().flat_map(|s| s.points.iter().map(|p| p.1));
+    let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+        (a.min(y), b.max(y))
+    });
+    if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
+        return;
+    }
+    let bands: Vec<Shape> = stretches
+        .iter()
+        .enumerate()
+        .map(|(i, &(a, b))| Shape {
+            label: if i == 0 {
+                "guarantee void (monitor)".into()
+            } else {
+                String::new()
+            },
+            points: vec![(a, lo), (b, lo), (b, hi), (a, hi)],
+            kind: ShapeKind::Filled,
+            role: Role::Void,
+        })
+        .collect();
+    shapes.splice(0..0, bands);
+}
+
 /// Trajectory of trial 0: nominal plan, actual path and ξ̄ ± Z in e_y, per controller.
 pub fn trajectory(ctx: &Context, runs: &[&RunResult]) -> Figure {
     let mut panels = Vec::new();
@@ -98,6 +146,9 @@ pub fn trajectory(ctx: &Context, runs: &[&RunResult]) -> Figure {
         }
         shapes.push(line("nominal plan ξ̄", Role::Series(2), nominal));
         shapes.push(line("actual (CoP)", Role::Series(3), actual));
+        if r.controller.has_tube() {
+            shade(&mut shapes, &void_stretches(tr, |k| tr.actual[k][5]));
+        }
         panels.push(Panel::Sets(SetPanel {
             title: format!("{} controller, trial 0", r.controller.name()),
             x_label: "s (m)".into(),
@@ -169,6 +220,7 @@ pub fn states(ctx: &Context, run: &RunResult) -> Option<Figure> {
                 Role::Series(3),
                 series(tr, |k| tr.actual[k][i]),
             ));
+            shade(&mut shapes, &void_stretches(tr, |k| tr.t[k]));
             time_panel(
                 STATE_NAMES[i].to_string(),
                 format!("{} ({})", STATE_NAMES[i], STATE_UNITS[i]),
@@ -237,6 +289,13 @@ pub fn inputs(ctx: &Context, runs: &[&RunResult]) -> Option<Figure> {
                     applied,
                     series(tr, |k| tr.applied[k][j]),
                 ));
+            }
+            if let Some(tr) = runs
+                .iter()
+                .find(|r| r.controller.has_tube())
+                .and_then(|r| r.trace.as_ref())
+            {
+                shade(&mut shapes, &void_stretches(tr, |k| tr.t[k]));
             }
             time_panel(
                 INPUT_NAMES[j].to_string(),

@@ -11,6 +11,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::path::Path;
+use tubesynth_runtime::monitor::MonitorStats;
 
 /// Median, 99th percentile and maximum.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -73,10 +74,20 @@ pub struct ControllerSummary {
     pub tube_containment: f64,
     /// The largest max_i |e_i|/R_i of ξ − ξ̄ over all steps (R: Z's box radii).
     pub max_box_ratio: f64,
-    /// Steps covered by the tube guarantee (robust controller, model plant, w ∈ W_d only).
+    /// Steps the run-time monitor found covered by the tube guarantee (every condition held
+    /// since the last re-anchoring: measured w ∈ W_d, no slack, no clipping, ξ ∈ Ξ, …), on any
+    /// plant; tube controllers only.
     pub guaranteed_steps: usize,
     /// The fraction of them with ξ − ξ̄ ∈ Z: must be exactly 1 (`None`: no such steps).
     pub guaranteed_containment: Option<f64>,
+    /// Covered steps with ξ − ξ̄ ∉ Z: soundness failures of the tool, must be 0.
+    pub soundness_failures: u64,
+    /// Steps with w = ξ_{k+1} − f_d(ξ_k, u_k) ∉ W_d, by the state that drove the gauge.
+    pub w_outside_steps: PerState<u64>,
+    /// The largest gauge of w in W_d per state (> 1: outside).
+    pub max_gauge: PerState<f64>,
+    /// Steps at which each of the guarantee's conditions failed (a step may fail several).
+    pub void_steps: VoidCounts,
     /// Steps whose plan had a positive slack.
     pub positive_slack_steps: usize,
     /// The largest slack of any plan (a fraction of the violated row's half-width).
@@ -103,6 +114,60 @@ pub struct ControllerSummary {
     pub per_member: Vec<MemberRun>,
     /// The largest |vx_p − v_ref| (m/s; 0 without a speed profile).
     pub max_speed_error: f64,
+}
+
+/// One value per state, in state order.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[allow(missing_docs)]
+pub struct PerState<T> {
+    pub vy_p: T,
+    pub vx_p: T,
+    pub yaw_rate: T,
+    pub e_psi: T,
+    pub e_y: T,
+    pub s: T,
+}
+
+impl<T: Copy> PerState<T> {
+    fn of(v: [T; 6]) -> Self {
+        Self {
+            vy_p: v[0],
+            vx_p: v[1],
+            yaw_rate: v[2],
+            e_psi: v[3],
+            e_y: v[4],
+            s: v[5],
+        }
+    }
+}
+
+/// Steps per failed condition, in the order of [`tubesynth_runtime::monitor::REASONS`].
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[allow(missing_docs)]
+pub struct VoidCounts {
+    pub slack: u64,
+    pub nominal_outside_tightened: u64,
+    pub outside_envelope: u64,
+    pub input_clipped: u64,
+    pub disturbance_outside: u64,
+    pub nominal_off_model: u64,
+    pub no_member: u64,
+    pub error_outside_z: u64,
+}
+
+impl VoidCounts {
+    fn of(c: &[u64; 9]) -> Self {
+        Self {
+            slack: c[1],
+            nominal_outside_tightened: c[2],
+            outside_envelope: c[3],
+            input_clipped: c[4],
+            disturbance_outside: c[5],
+            nominal_off_model: c[6],
+            no_member: c[7],
+            error_outside_z: c[8],
+        }
+    }
 }
 
 /// The per-member counts of `runs`, summed by (v̄, μ) and sorted by μ, then v̄.
@@ -152,6 +217,14 @@ impl ControllerSummary {
             .collect();
         let steps = runs.iter().map(|r| r.steps).sum();
         let guaranteed: usize = runs.iter().map(|r| r.guaranteed.0).sum();
+        let mut monitor: Option<MonitorStats> = None;
+        for m in runs.iter().filter_map(|r| r.monitor.as_ref()) {
+            match &mut monitor {
+                Some(s) => s.merge(m),
+                None => monitor = Some(*m),
+            }
+        }
+        let monitor = monitor.unwrap_or_default();
         Self {
             trials: runs.len(),
             collisions: runs.iter().filter(|r| r.collision).count(),
@@ -168,6 +241,10 @@ impl ControllerSummary {
             guaranteed_steps: guaranteed,
             guaranteed_containment: (guaranteed > 0)
                 .then(|| frac(runs.iter().map(|r| r.guaranteed.1).sum(), guaranteed)),
+            soundness_failures: monitor.soundness_failures,
+            w_outside_steps: PerState::of(monitor.w_outside_by_state),
+            max_gauge: PerState::of(monitor.max_gauge),
+            void_steps: VoidCounts::of(&monitor.reason_counts),
             positive_slack_steps: runs.iter().map(|r| r.positive_slack_steps).sum(),
             max_slack: runs.iter().map(|r| r.max_slack).fold(0.0, f64::max),
             steps,

@@ -1,22 +1,22 @@
 //! What plans in a run: one tube set's MPC, or a family's [`Scheduler`] that picks a member per
 //! re-plan (docs/families.md). Both answer the same questions for the loop: the plan from a
-//! re-plan state, and the set whose K, Z, Ξ̄ and Ū apply now.
+//! re-plan state, the set whose K, Z, Ξ̄ and Ū apply now, and — for a tube controller — the
+//! run-time [`Monitor`] of that set, fed every step.
 
-use super::containment::Containment;
 use super::SimError;
 use nalgebra::DMatrix;
 use tubesynth_runtime::family::{Schedule, Scheduler, TubeFamily};
-use tubesynth_runtime::{Mpc, MpcSettings, Obstacle, Plan, TubeSet};
+use tubesynth_runtime::monitor::{MonitorStats, StepObservation, StepVerdict};
+use tubesynth_runtime::{Monitor, MonitorSettings, Mpc, MpcSettings, Obstacle, Plan, TubeSet};
 
 /// A family prepared for runs: the members, the same members untightened (for the scheduled
-/// nominal controller), each member's exact Z test and its disturbance generators.
+/// nominal controller), and each member's disturbance generators; each member's exact Z test
+/// is built here once, and every clone of the family shares it.
 pub struct FamilyRuns {
     /// The certified members.
     pub family: TubeFamily,
     /// The same members with the untightened constraints.
     pub untightened: TubeFamily,
-    /// e ∈ Z_j per member.
-    pub containments: Vec<Containment>,
     /// W_d's generators per member (6 × m): w_d = G_j λ with λ ∈ [−1, 1]^m.
     pub generators: Vec<DMatrix<f64>>,
 }
@@ -24,10 +24,9 @@ pub struct FamilyRuns {
 impl FamilyRuns {
     /// Prepare `family`; its members' W must have `m` generators, as the single set's has.
     pub fn new(family: TubeFamily, m: usize) -> Result<Self, SimError> {
-        let mut containments = Vec::new();
         let mut generators = Vec::new();
         for set in family.members() {
-            containments.push(Containment::new(set).map_err(SimError::Set)?);
+            set.membership().map_err(SimError::Set)?;
             let g = generators_of(set);
             if g.ncols() != m {
                 return Err(SimError::Scenario(format!(
@@ -40,7 +39,6 @@ impl FamilyRuns {
         Ok(Self {
             untightened: family.untightened(),
             family,
-            containments,
             generators,
         })
     }
@@ -76,58 +74,69 @@ pub enum Planner<'a> {
         mpc: Box<Mpc>,
         /// The set.
         set: &'a TubeSet,
-        /// Its Z.
-        containment: &'a Containment,
         /// Its W_d generators.
         generators: &'a DMatrix<f64>,
+        /// Its monitor (a tube controller's; `None` for the nominal controller, u = ū).
+        monitor: Option<Box<Monitor>>,
     },
     /// A scheduled family.
     Scheduled {
-        /// The scheduler.
+        /// The scheduler (its monitors watch the active member).
         scheduler: Box<Scheduler>,
-        /// Z_j per member.
-        containments: &'a [Containment],
         /// W_d's generators per member.
         generators: &'a [DMatrix<f64>],
         /// The member whose set applies while none is active (the one planned with).
         last: usize,
+        /// Whether the monitors are fed (not for the untightened, nominal family).
+        monitored: bool,
     },
 }
 
 impl<'a> Planner<'a> {
-    /// One set's planner.
+    /// One set's planner, with a monitor of those settings for a tube controller.
     pub fn single(
         set: &'a TubeSet,
-        containment: &'a Containment,
         generators: &'a DMatrix<f64>,
         settings: &MpcSettings,
+        monitor: Option<&MonitorSettings>,
     ) -> Result<Self, SimError> {
+        let monitor = match monitor {
+            Some(m) => Some(Box::new(
+                Monitor::new(set, *m).map_err(|e| SimError::Set(e.to_string()))?,
+            )),
+            None => None,
+        };
         Ok(Self::Single {
             mpc: Box::new(Mpc::new(set.clone(), settings.clone()).map_err(SimError::Mpc)?),
             set,
-            containment,
             generators,
+            monitor,
         })
     }
 
-    /// A family's planner, on the tightened members or (`untightened`) on the nominal ones.
+    /// A family's planner: on the tightened members, monitored with those settings, or (with
+    /// `None`) on the untightened ones for the nominal controller, unmonitored.
     pub fn scheduled(
         runs: &'a FamilyRuns,
-        untightened: bool,
+        monitor: Option<&MonitorSettings>,
         settings: &MpcSettings,
     ) -> Result<Self, SimError> {
-        let family = if untightened {
-            &runs.untightened
-        } else {
-            &runs.family
+        let family = match monitor {
+            Some(_) => &runs.family,
+            None => &runs.untightened,
         };
+        let mut scheduler =
+            Scheduler::new(family.clone(), settings.clone()).map_err(SimError::Mpc)?;
+        if let Some(m) = monitor {
+            scheduler
+                .set_monitor_settings(*m)
+                .map_err(|e| SimError::Set(e.to_string()))?;
+        }
         Ok(Self::Scheduled {
-            scheduler: Box::new(
-                Scheduler::new(family.clone(), settings.clone()).map_err(SimError::Mpc)?,
-            ),
-            containments: &runs.containments,
+            scheduler: Box::new(scheduler),
             generators: &runs.generators,
             last: 0,
+            monitored: monitor.is_some(),
         })
     }
 
@@ -150,16 +159,72 @@ impl<'a> Planner<'a> {
         }
     }
 
-    /// Z of the set that applies now.
-    pub fn containment(&self) -> &Containment {
+    /// Whether the monitor is fed.
+    pub fn monitored(&self) -> bool {
         match self {
-            Self::Single { containment, .. } => containment,
+            Self::Single { monitor, .. } => monitor.is_some(),
+            Self::Scheduled { monitored, .. } => *monitored,
+        }
+    }
+
+    /// ξ − ξ̄ ∈ Z of the set that applies now (the monitor's test, and its cached answer).
+    pub fn contains(&mut self, xi: &[f64; 6], xi_bar: &[f64; 6]) -> Result<bool, SimError> {
+        let e: [f64; 6] = std::array::from_fn(|i| xi[i] - xi_bar[i]);
+        let set_error = |e: String| SimError::Set(e);
+        match self {
+            Self::Single {
+                monitor: Some(m), ..
+            } => m.contains(&e).map_err(|e| set_error(e.to_string())),
             Self::Scheduled {
                 scheduler,
-                containments,
-                last,
+                monitored: true,
                 ..
-            } => &containments[scheduler.current().unwrap_or(*last)],
+            } => scheduler
+                .monitor_mut()
+                .contains(&e)
+                .map_err(|e| set_error(e.to_string())),
+            _ => self
+                .set()
+                .membership()
+                .map_err(set_error)?
+                .contains(&e)
+                .map_err(set_error),
+        }
+    }
+
+    /// Z's box ratio of e in the set that applies now.
+    pub fn box_ratio(&self, e: &[f64; 6]) -> Result<f64, SimError> {
+        Ok(self.set().membership().map_err(SimError::Set)?.box_ratio(e))
+    }
+
+    /// Feed the monitor with a step (`None` when it is not fed).
+    pub fn observe(&mut self, o: &StepObservation) -> Result<Option<StepVerdict>, SimError> {
+        let err = |e: tubesynth_runtime::monitor::MonitorError| SimError::Set(e.to_string());
+        match self {
+            Self::Single {
+                monitor: Some(m), ..
+            } => m.observe(o).map(Some).map_err(err),
+            Self::Scheduled {
+                scheduler,
+                monitored: true,
+                ..
+            } => scheduler.observe(o).map(Some).map_err(err),
+            _ => Ok(None),
+        }
+    }
+
+    /// The monitors' counts (summed over a family's members), when fed.
+    pub fn monitor_stats(&self) -> Option<MonitorStats> {
+        match self {
+            Self::Single {
+                monitor: Some(m), ..
+            } => Some(m.stats()),
+            Self::Scheduled {
+                scheduler,
+                monitored: true,
+                ..
+            } => Some(scheduler.monitor_stats()),
+            _ => None,
         }
     }
 

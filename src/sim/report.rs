@@ -9,6 +9,8 @@ use crate::plot::render_svg;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use tubesynth_runtime::model::STATE_NAMES;
+use tubesynth_runtime::MonitorStatus;
 
 /// What ran, for the summary's header.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -55,13 +57,15 @@ pub fn trials_csv(runs: &[RunResult]) -> String {
     let mut s = String::from(
         "trial,controller,collision,collision_cop,road_departure,min_clearance_m,min_clearance_cop_m,max_abs_e_y_m,tube_containment,\
          guaranteed_steps,guaranteed_contained,positive_slack_steps,reanchors,clipped_steps,\
-         solve_median_ms,solve_max_ms,fallbacks,aborted,switches,no_member_steps,max_speed_error_m_s\n",
+         solve_median_ms,solve_max_ms,fallbacks,aborted,switches,no_member_steps,max_speed_error_m_s,\
+         maneuver,w_outside_steps,soundness_failures\n",
     );
     for r in runs {
+        let monitor = r.monitor.as_ref();
         let t = super::monte_carlo::TimeStats::of(&r.solve_ms);
         let clearance = fmt_clearance(r.min_clearance);
         s += &format!(
-            "{},{},{},{},{},{},{},{:.4},{:.6},{},{},{},{},{},{:.4},{:.4},{},{},{},{},{:.4}\n",
+            "{},{},{},{},{},{},{},{:.4},{:.6},{},{},{},{},{},{:.4},{:.4},{},{},{},{},{:.4},{},{},{}\n",
             r.trial,
             r.controller.name(),
             r.collision,
@@ -83,17 +87,22 @@ pub fn trials_csv(runs: &[RunResult]) -> String {
             r.switches,
             r.no_member_steps,
             r.max_speed_error,
+            r.maneuver.unwrap_or(""),
+            monitor.map_or(String::new(), |m| m.w_outside_by_state.iter().sum::<u64>().to_string()),
+            monitor.map_or(String::new(), |m| m.soundness_failures.to_string()),
         );
     }
     s
 }
 
 /// `trace.csv`: trial 0 of every controller, one row per tube step: the state, the driver's
-/// reference, the friction and its estimate, the active member, e ∈ Z, the plan's slack and
-/// whether the step is guaranteed.
+/// reference, the friction and its estimate, the active member, e ∈ Z, the plan's slack,
+/// whether the step is guaranteed, and the monitor's status for the coming steps with its reason
+/// and the gauge of w in W_d (the state driving it).
 pub fn trace_csv(ctx: &Context, runs: &[&RunResult]) -> String {
     let mut s = String::from(
-        "controller,t_s,s_m,e_y_m,vx_p_m_s,v_ref_m_s,mu,mu_hat,member_v_nominal,member_mu,in_tube,slack,guaranteed\n",
+        "controller,t_s,s_m,e_y_m,vx_p_m_s,v_ref_m_s,mu,mu_hat,member_v_nominal,member_mu,in_tube,slack,guaranteed,\
+         status,void_reason,gauge,gauge_state\n",
     );
     let fmt = |x: f64| {
         if x.is_finite() {
@@ -110,8 +119,23 @@ pub fn trace_csv(ctx: &Context, runs: &[&RunResult]) -> String {
                 _ => (f64::NAN, f64::NAN),
             };
             let x = &tr.actual[k];
+            let (status, reason, gauge, state) = match tr.monitor.get(k).copied().flatten() {
+                Some(v) => {
+                    let (status, reason) = match v.status {
+                        MonitorStatus::Guaranteed => ("guaranteed", ""),
+                        MonitorStatus::Void { reason, .. } => ("void", reason.name()),
+                    };
+                    (
+                        status,
+                        reason,
+                        format!("{:.4e}", v.gauge),
+                        STATE_NAMES[v.gauge_state],
+                    )
+                }
+                None => ("", "", String::new(), ""),
+            };
             s += &format!(
-                "{},{:.3},{},{},{},{},{},{},{},{},{},{:.3e},{}\n",
+                "{},{:.3},{},{},{},{},{},{},{},{},{},{:.3e},{},{status},{reason},{gauge},{state}\n",
                 r.controller.name(),
                 tr.t[k],
                 fmt(x[5]),

@@ -8,8 +8,15 @@
 //! e(t) = 0 ∈ Z_j, and the guarantee restarts for j — provided ξ(t) ∈ Ξ̄_j, which the selection
 //! rule checks before it enters j. Nothing carries over from k: the tube of k says nothing after
 //! the switch, and a μ̂ that is wrong by more than W_j covers voids j's guarantee.
+//!
+//! **The monitor.** Each member has its [`Monitor`] (its W_j, Z_j, f_d and Ξ̄_j);
+//! [`Scheduler::observe`] feeds the active member's, re-anchored at a switch, and voids it with
+//! [`VoidReason::NoMember`] while no member applies.
 
 use super::{MemberId, TubeFamily};
+use crate::monitor::{
+    Monitor, MonitorError, MonitorSettings, MonitorStats, StepObservation, StepVerdict, VoidReason,
+};
 use crate::mpc::{Mpc, MpcError, MpcSettings, Obstacle, Plan};
 use crate::TubeSet;
 
@@ -42,13 +49,18 @@ pub struct ScheduledPlan {
 pub struct Scheduler {
     family: TubeFamily,
     controllers: Vec<Mpc>,
+    monitors: Vec<Monitor>,
     current: Option<MemberId>,
+    /// The member whose monitor observes: the active one, or while none is active the last.
+    watched: MemberId,
+    /// The active member changed since the last observation: its monitor is re-anchored.
+    switched: bool,
     switches: usize,
 }
 
 impl Scheduler {
-    /// One controller per member, all with `settings`, each with its QP workspace built now
-    /// ([`Mpc::prepare`]), so that a switch sets nothing up.
+    /// One controller and one monitor per member, all with `settings`, each with its QP
+    /// workspace built now ([`Mpc::prepare`]), so that a switch sets nothing up.
     pub fn new(family: TubeFamily, settings: MpcSettings) -> Result<Self, MpcError> {
         let controllers = family
             .members()
@@ -59,12 +71,69 @@ impl Scheduler {
                 Ok(c)
             })
             .collect::<Result<Vec<_>, MpcError>>()?;
+        let monitors = family
+            .members()
+            .iter()
+            .map(|set| Monitor::new(set, MonitorSettings::default()))
+            .collect::<Result<Vec<_>, MonitorError>>()
+            .map_err(|e| MpcError::Input(e.to_string()))?;
         Ok(Self {
             family,
             controllers,
+            monitors,
             current: None,
+            watched: 0,
+            switched: false,
             switches: 0,
         })
+    }
+
+    /// Rebuild every member's monitor with `settings` (their counts start again).
+    pub fn set_monitor_settings(&mut self, settings: MonitorSettings) -> Result<(), MonitorError> {
+        self.monitors = self
+            .family
+            .members()
+            .iter()
+            .map(|set| Monitor::new(set, settings))
+            .collect::<Result<_, _>>()?;
+        Ok(())
+    }
+
+    /// The monitor of the member that is watched now (the active one, or the last one).
+    pub fn monitor(&self) -> &Monitor {
+        &self.monitors[self.watched]
+    }
+
+    /// The same, mutable (its exact e ∈ Z test keeps a workspace).
+    pub fn monitor_mut(&mut self) -> &mut Monitor {
+        &mut self.monitors[self.watched]
+    }
+
+    /// Every member's monitor counts, summed ([`MonitorStats::merge`]).
+    pub fn monitor_stats(&self) -> MonitorStats {
+        let mut s = self.monitors[0].stats();
+        for m in &self.monitors[1..] {
+            s.merge(&m.stats());
+        }
+        s
+    }
+
+    /// Feed the active member's monitor with step k ([`Monitor::observe`]): re-anchored when the
+    /// member has changed since the last observation, voided ([`VoidReason::NoMember`]) while no
+    /// member applies. `o` refers to the nominal of the plan in effect.
+    pub fn observe(&mut self, o: &StepObservation) -> Result<StepVerdict, MonitorError> {
+        let mut o = *o;
+        match self.current {
+            Some(j) => {
+                if j != self.watched {
+                    self.watched = j;
+                    self.switched = true;
+                }
+                o.reanchored |= std::mem::take(&mut self.switched);
+            }
+            None => self.monitors[self.watched].void_next(VoidReason::NoMember),
+        }
+        self.monitors[self.watched].observe(&o)
     }
 
     /// The family.
@@ -111,6 +180,7 @@ impl Scheduler {
         self.current = None;
         let j = self.family.nearest(xi, mu_hat);
         let plan = self.controllers[j].step(xi, u_prev, obstacles, preview)?;
+        self.watched = j;
         Ok((j, plan))
     }
 
@@ -152,6 +222,8 @@ impl Scheduler {
             *xi_bar = *xi;
             self.controllers[to].reset();
             self.current = Some(to);
+            self.watched = to;
+            self.switched = true;
             Schedule::Switched { from, to }
         };
         let plan = self.controllers[to].step(xi_bar, u_prev, obstacles, preview)?;
