@@ -3,9 +3,10 @@
 
 use super::synth::{certified_set, load_vehicle, output_paths};
 use super::CliError;
+use crate::family::{parse_mu, parse_speeds};
 use crate::identify::figure::identification_figure;
 use crate::identify::vehicle_text::identified_text;
-use crate::identify::{identify, read_logs, Form, IdentifySettings, LogSettings};
+use crate::identify::{identify, read_logs, FamilySpec, Form, IdentifySettings, LogSettings};
 use crate::io::write_atomic;
 use crate::plot::render_svg;
 use crate::vehicle::{TubeDesign, STATE_NAMES};
@@ -38,6 +39,16 @@ pub struct IdentifyArgs {
     /// Turn unparsable or non-finite values and non-increasing times into counted splits.
     #[arg(long)]
     pub skip_bad_rows: bool,
+    /// Identify the template W of a family over these speeds (`LO:HI:STEP`, m/s, as `tubesynth
+    /// family --speeds`): each sample is taken against the member in charge of it.
+    #[arg(long, requires = "family_mu")]
+    pub family_speeds: Option<String>,
+    /// The family's μ (comma-separated, as `tubesynth family --mu`).
+    #[arg(long, requires = "family_speeds")]
+    pub family_mu: Option<String>,
+    /// The family's overlap between neighbouring members' vx_p ranges, m/s.
+    #[arg(long, default_value_t = crate::family::DEFAULT_OVERLAP)]
+    pub overlap: f64,
     /// Go on to the certified set files, next to OUT.
     #[arg(long)]
     pub synth: bool,
@@ -83,12 +94,38 @@ pub fn run(args: IdentifyArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, 
         },
     )
     .map_err(fail)?;
+    let family = match (&args.family_speeds, &args.family_mu) {
+        (Some(speeds), Some(mu)) => {
+            let grid = |e: crate::family::FamilyError| CliError::Usage(e.to_string());
+            let (speeds, step) = parse_speeds(speeds).map_err(grid)?;
+            if !(args.overlap.is_finite() && args.overlap >= 0.0) {
+                return Err(CliError::Usage(format!(
+                    "--overlap must be a non-negative number of m/s, is {}",
+                    args.overlap
+                )));
+            }
+            Some(FamilySpec {
+                speeds,
+                mu: parse_mu(mu).map_err(grid)?,
+                delta: step / 2.0 + args.overlap,
+            })
+        }
+        _ => None,
+    };
+    if args.synth && family.is_some() {
+        return Err(CliError::Usage(
+            "--synth makes one car's set files; for a family run `tubesynth family` on the \
+             identified template"
+                .into(),
+        ));
+    }
     let settings = IdentifySettings {
         form: args.form,
         holdout: args.holdout,
         discard: args.discard,
         beta: args.confidence,
         seed: args.seed,
+        family,
     };
     let id = identify(&f, &logs, &settings).map_err(fail)?;
     let rep = &id.report;
@@ -155,10 +192,21 @@ pub fn run(args: IdentifyArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, 
         )?,
         None => writeln!(out, "  thinned residuals: {}", thin.assumes)?,
     }
+    for (name, m) in &rep.members {
+        match m.kappa {
+            Some(k) => writeln!(out, "  member {name}: κ* = {k:.3} (binding: {})", m.binding)?,
+            None => writeln!(out, "  member {name}: no tube ({})", m.binding)?,
+        }
+    }
+    let whose = if rep.members.is_empty() {
+        "with the file's tube gain"
+    } else {
+        "for the weakest member"
+    };
     match rep.margin.kappa {
         Some(k) => writeln!(
             out,
-            "disturbance margin κ* = {k:.3} with the file's tube gain (binding: {})",
+            "disturbance margin κ* = {k:.3} {whose} (binding: {})",
             rep.margin.binding
         )?,
         None => writeln!(out, "no tube at any scale: {}", rep.margin.binding)?,

@@ -5,9 +5,10 @@ use super::confidence::{decorrelation_lag, scenario_epsilon, DECORRELATION, MAX_
 use super::fit::{basis, largest, FittedW, Form};
 use super::log::Logs;
 use super::report::{IdentifyReport, LogReport, MarginReport, UnitConfidence, WReport};
-use super::residuals::{residuals, Residuals};
+use super::residuals::{family_assignment, residuals_of, Member, Residuals};
 use super::stats::{most_correlated, state_stats, Location};
 use super::IdentifyError;
+use crate::family::member_vehicle;
 use crate::sim::noise::Noise;
 use crate::tube::margin_or_divergence;
 use crate::vehicle::{Disturbance, TubeDesign, VehicleFile, STATE_NAMES};
@@ -19,8 +20,19 @@ pub const SUPPORT_CONSTRAINTS: usize = 6;
 /// at least one left for the bound).
 pub const DIRECTION_SHARE: f64 = 0.25;
 
+/// A family grid to identify one template W for (docs/identification.md, "Families").
+#[derive(Debug, Clone, PartialEq)]
+pub struct FamilySpec {
+    /// Nominal speeds v̄, m/s.
+    pub speeds: Vec<f64>,
+    /// Friction coefficients μ.
+    pub mu: Vec<f64>,
+    /// Half-width Δ of each member's vx_p range, m/s (`tubesynth family`'s step/2 + overlap).
+    pub delta: f64,
+}
+
 /// Settings of `identify`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct IdentifySettings {
     /// The form of W.
     pub form: Form,
@@ -32,6 +44,8 @@ pub struct IdentifySettings {
     pub beta: f64,
     /// Seed of the hold-out and direction splits.
     pub seed: u64,
+    /// Identify the template W of a family: each sample against the member in charge of it.
+    pub family: Option<FamilySpec>,
 }
 
 impl Default for IdentifySettings {
@@ -42,6 +56,7 @@ impl Default for IdentifySettings {
             discard: 0,
             beta: 1e-3,
             seed: 0,
+            family: None,
         }
     }
 }
@@ -132,8 +147,64 @@ pub fn identify(
     settings: &IdentifySettings,
 ) -> Result<Identification, IdentifyError> {
     settings.validate()?;
-    let (res, counts) = residuals(f, logs)?;
-    let design = TubeDesign::new(f).map_err(|e| IdentifyError::Input(format!("vehicle: {e}")))?;
+    let cells: Vec<(f64, f64)> = match &settings.family {
+        Some(g) => g
+            .speeds
+            .iter()
+            .flat_map(|&v| g.mu.iter().map(move |&m| (v, m)))
+            .collect(),
+        None => vec![(f.v_nominal, f.vehicle.mu)],
+    };
+    let members: Vec<Member> = match &settings.family {
+        Some(g) => {
+            if let Some(file) = logs
+                .rows
+                .iter()
+                .zip(&logs.files)
+                .find(|(rows, _)| rows.iter().any(|s| s.mu_hat.is_nan()))
+                .map(|(_, f)| f.file.clone())
+            {
+                return Err(IdentifyError::File {
+                    file,
+                    problem: "a family's samples are assigned by the scheduler's estimate: the \
+                              log needs a `mu_hat` column"
+                        .into(),
+                });
+            }
+            cells
+                .iter()
+                .map(|&(v, m)| Member::new(&member_vehicle(f, v, m, g.delta, false)))
+                .collect::<Result<_, _>>()?
+        }
+        None => vec![Member::new(f)?],
+    };
+    let (res, counts) = match &settings.family {
+        Some(_) => residuals_of(&members, &family_assignment(&cells, &members), logs)?,
+        None => residuals_of(&members, &|_| Some(0), logs)?,
+    };
+    let design = TubeDesign::new(&members[0].vehicle)
+        .map_err(|e| IdentifyError::Input(format!("vehicle: {e}")))?;
+    // a rate W is Γ_j box(w) for member j: its residuals in the first member's coordinates,
+    // Γ_0 Γ_j⁻¹ e, are fitted with Γ_0 (box and zonotope W do not depend on the member)
+    let transformed: Option<Vec<[f64; 6]>> = (settings.form == Form::Rate && members.len() > 1)
+        .then(|| {
+            let to_first: Vec<nalgebra::SMatrix<f64, 6, 6>> = members
+                .iter()
+                .map(|m| {
+                    members[0].model.gamma
+                        * m.model
+                            .gamma
+                            .try_inverse()
+                            .unwrap_or_else(nalgebra::SMatrix::zeros)
+                })
+                .collect();
+            res.e
+                .iter()
+                .zip(&res.member)
+                .map(|(e, &m)| (to_first[m as usize] * nalgebra::SVector::from(*e)).into())
+                .collect()
+        });
+    let fit_e: &[[f64; 6]] = transformed.as_deref().unwrap_or(&res.e);
     // trials with residuals are the units of the split
     let with: Vec<usize> = (0..res.ranges.len())
         .filter(|&i| res.ranges[i].1 > res.ranges[i].0)
@@ -183,7 +254,7 @@ pub fn identify(
     };
     let direction = indices(&res, &direction_set);
     let full = fit(settings.form, &direction)?;
-    let discarded = largest(&full, &res.e, &train, settings.discard);
+    let discarded = largest(&full, fit_e, &train, settings.discard);
     let kept: Vec<usize> = {
         let mut drop = vec![false; res.e.len()];
         discarded.iter().for_each(|&k| drop[k] = true);
@@ -196,7 +267,7 @@ pub fn identify(
             train.len()
         )));
     }
-    let fitted = full.refit(&res.e, &kept);
+    let fitted = full.refit(fit_e, &kept);
     let box_fit = FittedW::fit(Form::Box, nalgebra::SMatrix::identity(), &res.e, &kept)
         .expect("the identity is invertible");
     let zonotope_fit = if settings.form == Form::Zonotope {
@@ -263,9 +334,11 @@ pub fn identify(
     vehicle
         .check_ranges()
         .map_err(|m| IdentifyError::Input(format!("the identified W: {m}")))?;
+    let mut with_w = members[0].vehicle.clone();
+    with_w.disturbance = vehicle.disturbance.clone();
     let new_design =
-        TubeDesign::new(&vehicle).map_err(|e| IdentifyError::Input(format!("vehicle: {e}")))?;
-    let margin = match margin_or_divergence(&vehicle) {
+        TubeDesign::new(&with_w).map_err(|e| IdentifyError::Input(format!("vehicle: {e}")))?;
+    let margin_of = |v: &VehicleFile| match margin_or_divergence(v) {
         Ok(Ok(m)) => MarginReport {
             kappa: Some(m.margin.kappa),
             binding: m.margin.binding,
@@ -279,6 +352,24 @@ pub fn identify(
             binding: e.to_string(),
         },
     };
+    let member_margins: Vec<(String, MarginReport)> = members
+        .iter()
+        .map(|m| {
+            let mut v = m.vehicle.clone();
+            v.disturbance = vehicle.disturbance.clone();
+            (v.name.clone(), margin_of(&v))
+        })
+        .collect();
+    // a family's headline is its weakest member
+    let margin = member_margins
+        .iter()
+        .map(|(_, m)| m.clone())
+        .min_by(|a, b| {
+            a.kappa
+                .unwrap_or(f64::NEG_INFINITY)
+                .total_cmp(&b.kappa.unwrap_or(f64::NEG_INFINITY))
+        })
+        .expect("at least one member");
     let all: Vec<usize> = (0..res.e.len()).collect();
     let locate = |k: usize| {
         let trial = &logs.trials[res.trial[k] as usize];
@@ -332,7 +423,14 @@ pub fn identify(
         } else {
             f64::NAN
         },
-        certified: margin.kappa.is_some_and(|k| k > 1.0),
+        certified: member_margins
+            .iter()
+            .all(|(_, m)| m.kappa.is_some_and(|k| k > 1.0)),
+        members: if settings.family.is_some() {
+            member_margins
+        } else {
+            Vec::new()
+        },
         margin,
     };
     Ok(Identification {

@@ -3,7 +3,8 @@
 //! Columns: `t` (s); the states `vy_p, vx_p, yaw_rate, e_psi, e_y, s` in the model's
 //! coordinates (SPEC §1); the inputs `beta_xf, beta_yf, beta_r`, each the command applied from
 //! this row's time to the next; optionally `trial` (text) and `psi_dot_d`, the road heading rate
-//! (rad/s, 0 when absent: a straight road). Any other column is ignored and listed.
+//! (rad/s, 0 when absent: a straight road), and `mu_hat`, the friction estimate a scheduler read
+//! (used to assign samples to the members of a family). Any other column is ignored and listed.
 //!
 //! **Trials and segments.** A trial is a run of consecutive rows with the same `trial` label (the
 //! whole file without the column). Within a trial, t increases by the sampling period; a jump by
@@ -40,6 +41,8 @@ pub struct Sample {
     pub u: [f64; 3],
     /// The road heading rate ψ̇_d, rad/s.
     pub psi_dot_d: f64,
+    /// The friction estimate μ̂ a scheduler read (NaN without a `mu_hat` column).
+    pub mu_hat: f64,
 }
 
 /// Consecutive tube steps: sample j is `rows[first + j·step]`.
@@ -151,6 +154,7 @@ struct Columns {
     u: [usize; 3],
     trial: Option<usize>,
     psi: Option<usize>,
+    mu_hat: Option<usize>,
     names: Vec<String>,
 }
 
@@ -179,7 +183,7 @@ fn columns(file: &str, header: &csv::ByteRecord) -> Result<(Columns, Vec<String>
     for (j, s) in INPUT_NAMES.iter().enumerate() {
         u[j] = need(s)?;
     }
-    let used: Vec<&str> = ["t", "trial", "psi_dot_d"]
+    let used: Vec<&str> = ["t", "trial", "psi_dot_d", "mu_hat"]
         .into_iter()
         .chain(STATE_NAMES)
         .chain(INPUT_NAMES)
@@ -196,6 +200,7 @@ fn columns(file: &str, header: &csv::ByteRecord) -> Result<(Columns, Vec<String>
             u,
             trial: find("trial"),
             psi: find("psi_dot_d"),
+            mu_hat: find("mu_hat"),
             names,
         },
         ignored,
@@ -235,11 +240,13 @@ fn read_row(c: &Columns, r: &csv::ByteRecord) -> Read {
             *x = num(i)?;
         }
         let psi_dot_d = c.psi.map(num).transpose()?.unwrap_or(0.0);
+        let mu_hat = c.mu_hat.map(num).transpose()?.unwrap_or(f64::NAN);
         Ok(Sample {
             t,
             xi,
             u,
             psi_dot_d,
+            mu_hat,
         })
     })();
     match sample {

@@ -37,7 +37,7 @@ pub mod vehicle_text;
 pub use error::IdentifyError;
 pub use fit::{FittedW, Form};
 pub use identification::{
-    identify, Identification, IdentifySettings, DIRECTION_SHARE, SUPPORT_CONSTRAINTS,
+    identify, FamilySpec, Identification, IdentifySettings, DIRECTION_SHARE, SUPPORT_CONSTRAINTS,
 };
 pub use log::{read_logs, LogSettings, Logs};
 pub use report::IdentifyReport;

@@ -103,9 +103,12 @@ pub struct IdentifyReport {
     pub most_correlated: (String, String, f64),
     /// Volume of W_d over the volume of the box fit (1 for the box).
     pub volume_ratio_to_box: f64,
-    /// κ* with the identified W and the file's tube gain.
+    /// κ* with the identified W and the file's tube gain (a family: its weakest member's).
     pub margin: MarginReport,
-    /// A certified tube with non-empty tightened sets exists (κ* > 1; with `--synth`, the
-    /// synthesis succeeded).
+    /// A family's members and their κ* (empty for one vehicle).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub members: Vec<(String, MarginReport)>,
+    /// A certified tube with non-empty tightened sets exists (κ* > 1, for every member of a
+    /// family; with `--synth`, the synthesis succeeded).
     pub certified: bool,
 }

@@ -263,7 +263,9 @@ impl Context {
                 self.robust_set.ts()
             )));
         }
-        self.family = Some(FamilyRuns::new(family, self.w_generators.ncols())?);
+        // a given W draws the same coefficients whatever the member
+        let m = (self.scenario.disturbance.given().is_none()).then(|| self.w_generators.ncols());
+        self.family = Some(FamilyRuns::new(family, m)?);
         Ok(self)
     }
 
@@ -282,34 +284,37 @@ impl Context {
     pub fn realisation(&self, trial: usize) -> Realisation {
         let mut noise = super::noise::Noise::new(self.scenario.seed.wrapping_add(trial as u64));
         let scale = self.scenario.disturbance.scale();
-        let m = self.w_generators.ncols();
+        let m = match self.scenario.disturbance.given() {
+            Some(d) => d.given_generators(&self.robust_set.model().gamma).ncols(),
+            None => self.w_generators.ncols(),
+        };
         let w = (0..self.steps)
             .map(|_| (0..m).map(|_| noise.uniform(-1.0, 1.0) * scale).collect())
             .collect();
         let ts = self.robust_set.ts();
         let nominal_mu = self.robust_set.model().model.params.mu;
-        let mu = match &self.scenario.friction {
-            Friction::Nominal => vec![nominal_mu; self.steps],
-            Friction::Patches { base, .. } => vec![*base; self.steps],
-            Friction::Constant(mu) => vec![*mu; self.steps],
-            &Friction::Uniform { lo, hi, period_s } => {
-                let per = ((period_s / ts).round() as usize).max(1);
-                let mut current = 0.0;
-                (0..self.steps)
-                    .map(|k| {
-                        if k % per == 0 {
-                            current = noise.uniform(lo, hi);
-                        }
-                        current
-                    })
-                    .collect()
-            }
+        let setup = self.scenario.trial_setup(trial);
+        let mu = match (&self.scenario.friction, setup.mu) {
+            (_, Some(mu)) => vec![mu; self.steps],
+            (friction, None) => match friction {
+                Friction::Nominal => vec![nominal_mu; self.steps],
+                Friction::Patches { base, .. } => vec![*base; self.steps],
+                Friction::Constant(mu) => vec![*mu; self.steps],
+                &Friction::Uniform { lo, hi, period_s } => {
+                    let per = ((period_s / ts).round() as usize).max(1);
+                    let mut current = 0.0;
+                    (0..self.steps)
+                        .map(|k| {
+                            if k % per == 0 {
+                                current = noise.uniform(lo, hi);
+                            }
+                            current
+                        })
+                        .collect()
+                }
+            },
         };
-        Realisation {
-            w,
-            mu,
-            setup: self.scenario.trial_setup(trial),
-        }
+        Realisation { w, mu, setup }
     }
 
     /// The planner of `controller`.
@@ -497,7 +502,14 @@ impl Context {
             } else {
                 std::array::from_fn(|j| u_bar[j].clamp(set.actuator_lo()[j], set.actuator_hi()[j]))
             };
-            let g = planner.generators();
+            let given;
+            let g = match sc.disturbance.given() {
+                Some(d) => {
+                    given = d.given_generators(&planner.set().model().gamma);
+                    &given
+                }
+                None => planner.generators(),
+            };
             let w: [f64; 6] =
                 std::array::from_fn(|i| (0..g.ncols()).map(|j| g[(i, j)] * real.w[k][j]).sum());
             plant.advance(&u, mu, &sc.road, ts, &mut |xi| {

@@ -57,6 +57,9 @@ pub struct Maneuvers {
     pub kinds: Vec<ManeuverKind>,
     /// The speed range, km/h.
     pub speed_kmh: (f64, f64),
+    /// The road's μ per trial, drawn uniformly from this list (empty: the scenario's friction).
+    #[serde(default)]
+    pub mu: Vec<f64>,
 }
 
 /// What one trial drives.
@@ -70,6 +73,8 @@ pub struct TrialSetup {
     pub initial: Initial,
     /// The driver's reference speed.
     pub speed_profile: Vec<(f64, f64)>,
+    /// The trial's constant road μ (`None`: the scenario's friction).
+    pub mu: Option<f64>,
 }
 
 fn cone(s_o: f64, y_o: f64, a_o: f64, b_o: f64) -> ScenarioObstacle {
@@ -94,6 +99,13 @@ impl Maneuvers {
                 "maneuvers.speed_kmh: ({lo}, {hi}) must be an interval within [5, 250] km/h"
             ));
         }
+        if let Some(m) = self
+            .mu
+            .iter()
+            .find(|m| !(m.is_finite() && **m > 0.0 && **m <= 1.5))
+        {
+            return Err(format!("maneuvers.mu: {m} must lie in (0, 1.5]"));
+        }
         Ok(())
     }
 
@@ -104,6 +116,10 @@ impl Maneuvers {
         let kind = self.kinds[(n.next_u64() % self.kinds.len() as u64) as usize];
         let (lo, hi) = (self.speed_kmh.0 / 3.6, self.speed_kmh.1 / 3.6);
         let v = n.uniform(lo, hi);
+        // a stream of its own: a list of μ leaves every other draw as it was
+        let mut mu_draw = Noise::new(seed.wrapping_add(i as u64) ^ 0x6d75_5f72_6f61_6421);
+        let mu = (!self.mu.is_empty())
+            .then(|| self.mu[(mu_draw.next_u64() % self.mu.len() as u64) as usize]);
         let start = LEAD_IN_S * v;
         let (obstacles, speed_profile) = match kind {
             ManeuverKind::Straight => {
@@ -143,6 +159,7 @@ impl Maneuvers {
                 e_psi: 0.0,
             },
             speed_profile,
+            mu,
         }
     }
 }
@@ -160,6 +177,7 @@ mod tests {
                 ManeuverKind::Slalom,
             ],
             speed_kmh: (30.0, 90.0),
+            mu: vec![],
         };
         assert_eq!(m.trial(3, 5), m.trial(3, 5));
         let kinds: std::collections::HashSet<_> = (0..30)

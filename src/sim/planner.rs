@@ -22,13 +22,14 @@ pub struct FamilyRuns {
 }
 
 impl FamilyRuns {
-    /// Prepare `family`; its members' W must have `m` generators, as the single set's has.
-    pub fn new(family: TubeFamily, m: usize) -> Result<Self, SimError> {
+    /// Prepare `family`; its members' W must have `m` generators, as the single set's has (when
+    /// the draws are made in the set's W: `Some(m)`).
+    pub fn new(family: TubeFamily, m: Option<usize>) -> Result<Self, SimError> {
         let mut generators = Vec::new();
         for set in family.members() {
             set.membership().map_err(SimError::Set)?;
             let g = generators_of(set);
-            if g.ncols() != m {
+            if let Some(m) = m.filter(|&m| g.ncols() != m) {
                 return Err(SimError::Scenario(format!(
                     "the family's W has {} generators, the single set's {m}: they must come from one template",
                     g.ncols()

@@ -6,6 +6,7 @@ use super::maneuver::{Maneuvers, TrialSetup};
 use super::road::Road;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+use tubesynth_runtime::schema::Disturbance as VehicleDisturbance;
 use tubesynth_runtime::{MpcSettings, Obstacle, QpSolver, SqpMode};
 
 /// One closed-loop experiment.
@@ -149,22 +150,36 @@ pub struct Initial {
 }
 
 /// The disturbance added to the plant's model-coordinate state after every tube step.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub enum Disturbance {
     /// None.
     #[default]
     None,
-    /// Uniform in the set file's box W scaled by the factor, mapped as the file reads W
-    /// (`Rate`: w_d = Γ w; `PerStep`: w_d = w), so that with factor ≤ 1 it lies in W_d.
+    /// Uniform in the set file's W_d scaled by the factor (coefficients uniform in [−f, f] on
+    /// each of its generators: `Rate`: w_d = Γ w; `PerStep`: w_d = w), so that with factor ≤ 1 it
+    /// lies in W_d.
     Uniform(f64),
+    /// Uniform in a W given as a vehicle file gives it (`Within(Rate([…]))`), whatever the set
+    /// in charge: the same draws for a tube with an identified W as for the paper's (a `Rate` W
+    /// is mapped through the Γ of the set in charge).
+    Within(VehicleDisturbance),
 }
 
 impl Disturbance {
-    /// The factor on W_d (0 for none).
+    /// The factor on W_d (0 for none, 1 for a given W).
     pub fn scale(&self) -> f64 {
-        match *self {
+        match self {
             Self::None => 0.0,
-            Self::Uniform(f) => f,
+            Self::Uniform(f) => *f,
+            Self::Within(_) => 1.0,
+        }
+    }
+
+    /// The given W of `Within`.
+    pub fn given(&self) -> Option<&VehicleDisturbance> {
+        match self {
+            Self::Within(d) => Some(d),
+            _ => None,
         }
     }
 }
@@ -367,6 +382,7 @@ impl Scenario {
                 obstacles: self.obstacles.clone(),
                 initial: self.initial,
                 speed_profile: self.speed_profile.clone(),
+                mu: None,
             },
         }
     }
@@ -409,10 +425,12 @@ impl Scenario {
                 "speed must exceed 1 m/s; offsets finite",
             ));
         }
-        if let Disturbance::Uniform(f) = self.disturbance {
-            if !(f.is_finite() && f >= 0.0) {
+        match &self.disturbance {
+            Disturbance::Uniform(f) if !(f.is_finite() && *f >= 0.0) => {
                 return Err(invalid("disturbance", "the scale must be finite and ≥ 0"));
             }
+            Disturbance::Within(d) => d.check().map_err(|e| invalid("disturbance", e))?,
+            _ => {}
         }
         let mu_ok = |mu: f64| mu.is_finite() && mu > 0.0 && mu <= 1.5;
         match &self.friction {
