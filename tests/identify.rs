@@ -300,3 +300,81 @@ fn simulate_log_then_identify_round_trips_on_the_model_plant() {
     }
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[test]
+fn a_familys_template_w_is_read_back_from_its_own_runs_on_the_model() {
+    // speed_sweep on f_d: each member's plant is its own f_d and w is drawn in its W_d =
+    // Γ_j box(w_max); identified over the grid, the rate fit finds w_max again (a little more
+    // where the identification's choice of member differs from the scheduler's, in overlaps)
+    let d = temp_dir("id-family");
+    let scenario = std::fs::read_to_string(repo("examples/scenarios/speed_sweep.ron"))
+        .unwrap()
+        .replace(
+            "\"../vehicles/gao2014.ron\"",
+            &format!("{:?}", repo("examples/vehicles/gao2014.ron")),
+        )
+        .replace("trials: 10", "trials: 2")
+        .replace("controller: All", "controller: Family");
+    std::fs::write(d.join("sc.ron"), scenario).unwrap();
+    let (code, _, err) = tubesynth_in(&d, &["simulate", "sc.ron", "-o", "run", "--log", "logs"]);
+    assert_eq!(code, Some(0), "{err}");
+    let vehicle = repo("examples/vehicles/gao2014.ron");
+    let (code, out, err) = tubesynth_in(
+        &d,
+        &[
+            "identify",
+            vehicle.to_str().unwrap(),
+            "logs/family-0000.csv",
+            "logs/family-0001.csv",
+            "--family-speeds",
+            "12.5:25:2.5",
+            "--family-mu",
+            "0.3,0.8",
+            "--form",
+            "rate",
+            "-o",
+            "id.ron",
+            "--report",
+            "id.json",
+        ],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    assert!(out.contains("member gao2014_v25_mu0p8: κ* ="), "{out}");
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("id.json")).unwrap()).unwrap();
+    assert_eq!(r["coverage_train"], 1.0);
+    assert_eq!(r["members"].as_array().unwrap().len(), 12);
+    let w_max = [0.2, 0.2, 0.2, 0.005, 0.05, 0.05];
+    for (i, want) in w_max.iter().enumerate() {
+        let got = r["w"][i].as_f64().unwrap();
+        assert!(
+            got >= 0.97 * want && got <= 1.15 * want,
+            "{i}: {got} vs {want}\n{out}"
+        );
+    }
+    // a log without the estimate cannot be assigned to members
+    let text = std::fs::read_to_string(d.join("logs/family-0000.csv")).unwrap();
+    let stripped: String = text
+        .lines()
+        .map(|l| l.rsplitn(4, ',').nth(3).unwrap_or(l).to_string() + "\n")
+        .collect();
+    std::fs::write(d.join("no_mu_hat.csv"), stripped).unwrap();
+    let (code, _, err) = tubesynth_in(
+        &d,
+        &[
+            "identify",
+            vehicle.to_str().unwrap(),
+            "no_mu_hat.csv",
+            "--family-speeds",
+            "12.5:25:2.5",
+            "--family-mu",
+            "0.3,0.8",
+        ],
+    );
+    assert_eq!(code, Some(1));
+    assert!(
+        err.contains("no_mu_hat.csv: a family's samples") && err.contains("mu_hat"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&d).ok();
+}

@@ -61,6 +61,10 @@ pub struct IdentifyArgs {
     /// Write the figure (SVG) here.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Write every residual here (CSV: file, trial, t, member, the six errors, its gauge in the
+    /// identified W, held out or not), to see which state and which part of a manoeuvre drive W.
+    #[arg(long)]
+    pub residuals: Option<PathBuf>,
 }
 
 fn default_output(vehicle: &Path) -> PathBuf {
@@ -68,6 +72,41 @@ fn default_output(vehicle: &Path) -> PathBuf {
         .file_stem()
         .map_or("vehicle".into(), |s| s.to_string_lossy().into_owned());
     vehicle.with_file_name(format!("{stem}.identified.ron"))
+}
+
+/// Every residual as a CSV row.
+fn residuals_csv(id: &crate::identify::Identification, logs: &crate::identify::Logs) -> String {
+    use std::fmt::Write;
+    let r = &id.residuals;
+    let mut s = String::from(
+        "file,trial,t,member,e_vy_p,e_vx_p,e_yaw_rate,e_e_psi,e_e_y,e_s,gauge,held_out\n",
+    );
+    let members: Vec<String> = match &id.report.members[..] {
+        [] => vec![id.report.vehicle.clone()],
+        m => m.iter().map(|(name, _)| name.clone()).collect(),
+    };
+    for k in 0..r.e.len() {
+        let trial = r.trial[k] as usize;
+        let t = &logs.trials[trial];
+        let e = &r.e[k];
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{:.6},{}",
+            logs.files[t.file].file,
+            t.label,
+            r.t[k],
+            members.get(r.member[k] as usize).map_or("", String::as_str),
+            e[0],
+            e[1],
+            e[2],
+            e[3],
+            e[4],
+            e[5],
+            id.gauges[k],
+            !id.training[trial]
+        );
+    }
+    s
 }
 
 fn list(xs: &[f64]) -> String {
@@ -262,6 +301,10 @@ pub fn run(args: IdentifyArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, 
         let text =
             serde_json::to_string_pretty(&report).map_err(|e| CliError::Usage(e.to_string()))?;
         write(path, &(text + "\n"))?;
+        writeln!(out, "wrote {}", path.display())?;
+    }
+    if let Some(path) = &args.residuals {
+        write(path, &residuals_csv(&id, &logs))?;
         writeln!(out, "wrote {}", path.display())?;
     }
     if let Some(path) = &args.plot {

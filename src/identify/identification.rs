@@ -96,6 +96,8 @@ pub struct Identification {
     pub residuals: Residuals,
     /// Per trial: used for the fit (`false`: held out).
     pub training: Vec<bool>,
+    /// Per residual, its gauge in the fitted W.
+    pub gauges: Vec<f64>,
     /// The report.
     pub report: IdentifyReport,
 }
@@ -247,13 +249,13 @@ pub fn identify(
         .map(|i| !training[i] && res.ranges[i].1 > res.ranges[i].0)
         .collect();
     let holdout = indices(&res, &holdout_set);
-    let fit = |form: Form, dir: &[usize]| {
+    let fit = |form: Form, dir: &[usize], e: &[[f64; 6]]| {
         let t = basis(form, &design, &res, dir);
-        FittedW::fit(form, t, &res.e, &train)
+        FittedW::fit(form, t, e, &train)
             .ok_or_else(|| IdentifyError::Input(format!("the {} basis is singular", form.name())))
     };
     let direction = indices(&res, &direction_set);
-    let full = fit(settings.form, &direction)?;
+    let full = fit(settings.form, &direction, fit_e)?;
     let discarded = largest(&full, fit_e, &train, settings.discard);
     let kept: Vec<usize> = {
         let mut drop = vec![false; res.e.len()];
@@ -273,12 +275,12 @@ pub fn identify(
     let zonotope_fit = if settings.form == Form::Zonotope {
         fitted.clone()
     } else {
-        fit(Form::Zonotope, &train)?.refit(&res.e, &kept)
+        fit(Form::Zonotope, &train, &res.e)?.refit(&res.e, &kept)
     };
     let inside = |set: &[usize]| -> Option<f64> {
         (!set.is_empty()).then(|| {
             set.iter()
-                .filter(|&&k| fitted.gauge(&res.e[k]) <= 1.0)
+                .filter(|&&k| fitted.gauge(&fit_e[k]) <= 1.0)
                 .count() as f64
                 / set.len() as f64
         })
@@ -433,7 +435,9 @@ pub fn identify(
         },
         margin,
     };
+    let gauges = fit_e.iter().map(|e| fitted.gauge(e)).collect();
     Ok(Identification {
+        gauges,
         vehicle,
         fitted,
         box_fit,
