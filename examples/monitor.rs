@@ -78,10 +78,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             tubesynth_runtime::MonitorStatus::Guaranteed => "guaranteed".to_string(),
             tubesynth_runtime::MonitorStatus::Void { since, reason } => format!(
                 "void since step {since}: {}",
-                reason.describe(
-                    &set.file().constraints.state.names,
-                    set.state_names()
-                )
+                reason.describe(&set.file().constraints.state.names, set.state_names())
             ),
         };
         if now != last {

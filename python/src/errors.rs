@@ -43,6 +43,12 @@ create_exception!(
 );
 create_exception!(
     tubesynth,
+    MonitorError,
+    Error,
+    "Bad monitor settings or observation (a void guarantee is a status, not an error)."
+);
+create_exception!(
+    tubesynth,
     PolytopeError,
     Error,
     "Bad polytope data, or an operation the polytope algebra refuses."

@@ -8,12 +8,16 @@
 //! Python sequences and numpy arrays come in (converted to f64 and checked for length and
 //! finiteness); numpy float64 arrays go out, row-major. Errors are the exception classes of
 //! [`errors`], each carrying the CLI's one-line message. Long calls (`synth`, `verify`, `tune`,
-//! an `Mpc` step, the exact Z test) release the GIL.
+//! `family`, `load_family`, an `Mpc` or `Scheduler` step, the exact Z test) release the GIL; a
+//! `Monitor` observation, a few microseconds, keeps it ([`monitor`]).
 
 mod arrays;
 mod errors;
+mod family;
+mod monitor;
 mod mpc;
 mod polytope;
+mod scheduler;
 mod set;
 mod tune;
 
@@ -32,16 +36,25 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SynthesisError", py.get_type::<errors::SynthesisError>())?;
     m.add("TuneError", py.get_type::<errors::TuneError>())?;
     m.add("MpcError", py.get_type::<errors::MpcError>())?;
+    m.add("MonitorError", py.get_type::<errors::MonitorError>())?;
     m.add("PolytopeError", py.get_type::<errors::PolytopeError>())?;
     m.add("InputError", py.get_type::<errors::InputError>())?;
     m.add_class::<set::PyTubeSet>()?;
     m.add_class::<set::PyCertificate>()?;
     m.add_class::<mpc::PyMpc>()?;
     m.add_class::<mpc::PyPlan>()?;
+    m.add_class::<monitor::PyMonitor>()?;
+    m.add_class::<monitor::PyMonitorStatus>()?;
+    m.add_class::<monitor::PyVerdict>()?;
+    m.add_class::<family::PyTubeFamily>()?;
+    m.add_class::<scheduler::PyScheduler>()?;
+    m.add_class::<scheduler::PyScheduledPlan>()?;
     m.add_function(wrap_pyfunction!(set::load_set, m)?)?;
     m.add_function(wrap_pyfunction!(set::verify, m)?)?;
     m.add_function(wrap_pyfunction!(set::synth, m)?)?;
     m.add_function(wrap_pyfunction!(tune::tune, m)?)?;
+    m.add_function(wrap_pyfunction!(family::family, m)?)?;
+    m.add_function(wrap_pyfunction!(family::load_family, m)?)?;
     m.add_function(wrap_pyfunction!(polytope::polytope_convert, m)?)?;
     m.add_function(wrap_pyfunction!(polytope::polytope_minkowski, m)?)?;
     m.add_function(wrap_pyfunction!(polytope::polytope_pontryagin, m)?)?;

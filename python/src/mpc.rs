@@ -11,7 +11,7 @@ use tubesynth_runtime::{
     Mpc, MpcSettings, Obstacle, Plan, PlanStatus, QpSolver, SqpMode, WarmStart,
 };
 
-fn mpc_err(m: String) -> PyErr {
+pub(crate) fn mpc_err(m: String) -> PyErr {
     MpcError::new_err(m)
 }
 
@@ -19,7 +19,7 @@ fn mpc_err(m: String) -> PyErr {
 /// step's time.
 #[pyclass(name = "Plan", module = "tubesynth", frozen)]
 pub struct PyPlan {
-    plan: Plan,
+    pub(crate) plan: Plan,
 }
 
 #[pymethods]
@@ -109,7 +109,10 @@ fn vector_of(v: &Bound<'_, PyAny>, key: &str) -> PyResult<Vec<f64>> {
 }
 
 /// The preset with `overrides` applied; unknown keys and bad values are refused by name.
-fn settings_of(preset: &str, overrides: Option<&Bound<'_, PyDict>>) -> PyResult<MpcSettings> {
+pub(crate) fn settings_of(
+    preset: &str,
+    overrides: Option<&Bound<'_, PyDict>>,
+) -> PyResult<MpcSettings> {
     let mut s = match preset {
         "table1" => MpcSettings::default(),
         "table2" => MpcSettings::table2(),
@@ -204,7 +207,7 @@ fn settings_of(preset: &str, overrides: Option<&Bound<'_, PyDict>>) -> PyResult<
     Ok(s)
 }
 
-fn obstacles_of(obstacles: Option<Vec<Vec<f64>>>) -> PyResult<Vec<Obstacle>> {
+pub(crate) fn obstacles_of(obstacles: Option<Vec<Vec<f64>>>) -> PyResult<Vec<Obstacle>> {
     obstacles
         .unwrap_or_default()
         .iter()

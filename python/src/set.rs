@@ -87,7 +87,7 @@ impl PyCertificate {
 #[pyclass(name = "TubeSet", module = "tubesynth", frozen)]
 pub struct PyTubeSet {
     pub(crate) set: RtTubeSet,
-    label: String,
+    pub(crate) label: String,
     containment: OnceLock<Result<Containment, String>>,
 }
 

@@ -16,11 +16,13 @@ def stub_names():
     for node in tree.body:
         if isinstance(node, ast.ClassDef):
             top.add(node.name)
-            members[node.name] = {
+            names = {
                 n.target.id if isinstance(n, ast.AnnAssign) else n.name
                 for n in node.body
                 if isinstance(n, (ast.AnnAssign, ast.FunctionDef))
-            } - {"__init__"}
+            }
+            # __init__, __len__ and the like are typing only; dir() shows every class's
+            members[node.name] = {n for n in names if not n.startswith("_")}
         elif isinstance(node, ast.FunctionDef):
             top.add(node.name)
         elif isinstance(node, ast.AnnAssign):

@@ -66,7 +66,11 @@ fn bench(c: &mut Criterion) {
         c.bench_function(&format!("monitor_observe_{name}"), |b| {
             b.iter(|| {
                 flip = !flip;
-                black_box(m.observe(if flip { &obs } else { &other }).expect("observed").in_z)
+                black_box(
+                    m.observe(if flip { &obs } else { &other })
+                        .expect("observed")
+                        .in_z,
+                )
             })
         });
     }

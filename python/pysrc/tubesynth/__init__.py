@@ -9,10 +9,15 @@ The names are the Rust crates' (docs/python.md)::
     mpc = tubesynth.Mpc(ts, preset="table1", hp=32, hc=32)
     plan = mpc.step(xi0, u_prev, obstacles=[(25.0, 0.5, 4.0, 1.5)])
     plan.inputs, plan.states, plan.slack, plan.status, plan.solve_time
+    monitor = tubesynth.Monitor(ts)                      # the guarantee, watched step by step
+    v = monitor.observe(xi, u, xi_next, xi_bar, u_bar, reanchored=True)
+    v.guaranteed, v.gauge, v.status.reason, monitor.stats()
+    fam = tubesynth.load_family(tubesynth.family(speeds=[12.5, 15.0], mu=[0.5], out_dir="fam"))
+    sched = tubesynth.Scheduler(fam, hp=16, hc=16)       # one Mpc and one Monitor per member
 
 Every error is a ``tubesynth.Error`` (subclasses per module: ``SchemaError``,
-``CertificateError``, ``SynthesisError``, ``TuneError``, ``MpcError``, ``PolytopeError``,
-``InputError``) whose message is the one line the CLI prints.
+``CertificateError``, ``SynthesisError``, ``TuneError``, ``MpcError``, ``MonitorError``,
+``PolytopeError``, ``InputError``) whose message is the one line the CLI prints.
 """
 
 from . import polytope
@@ -21,15 +26,24 @@ from ._native import (
     CertificateError,
     Error,
     InputError,
+    Monitor,
+    MonitorError,
+    MonitorStatus,
     Mpc,
     MpcError,
     Plan,
     PolytopeError,
+    ScheduledPlan,
+    Scheduler,
     SchemaError,
     SynthesisError,
+    TubeFamily,
     TubeSet,
     TuneError,
+    Verdict,
     __version__,
+    family,
+    load_family,
     load_set,
     synth,
     tune,
@@ -41,15 +55,24 @@ __all__ = [
     "CertificateError",
     "Error",
     "InputError",
+    "Monitor",
+    "MonitorError",
+    "MonitorStatus",
     "Mpc",
     "MpcError",
     "Plan",
     "PolytopeError",
+    "ScheduledPlan",
+    "Scheduler",
     "SchemaError",
     "SynthesisError",
+    "TubeFamily",
     "TubeSet",
     "TuneError",
+    "Verdict",
     "__version__",
+    "family",
+    "load_family",
     "load_set",
     "polytope",
     "synth",
