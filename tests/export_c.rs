@@ -1,6 +1,8 @@
 //! `tubesynth export --to c`: the header compiles as strict C99 and as C++17, its ancillary law
 //! and tightened-state test agree with the runtime crate on random points (to 1e-12, with the
-//! same clip masks), and a tampered set file is refused. The system compiler is required: this
+//! same clip masks), its gauge of a disturbance in W_d agrees with the run-time monitor's (to
+//! 1e-12, with the same driving state) for a Rate, a box and a parallelotope W_d and is left
+//! out for a W_d without a basis, and a tampered set file is refused. The system compiler is required: this
 //! test fails, it does not skip, when `cc` or `c++` is missing (`.ci/run` installs them).
 
 mod common;
@@ -8,6 +10,9 @@ mod common;
 use common::{temp_dir, tubesynth_in};
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use tubesynth::io::certified_set_file;
+use tubesynth::vehicle::{Disturbance, VehicleFile, DEFAULT_VEHICLE};
+use tubesynth_runtime::monitor::DisturbanceGauge;
 use tubesynth_runtime::TubeSet;
 
 fn repo(p: &str) -> PathBuf {
@@ -239,4 +244,226 @@ fn the_header_only_example_builds_as_c99_and_cpp17_and_reports_its_cases() {
         line("linear error loop").ends_with("throughout 1"),
         "{c_out}"
     );
+    // the gauge of the example's w, which leaves W_d in yaw_rate
+    let set = TubeSet::load(&set_path).unwrap();
+    let r = DisturbanceGauge::new(&set)
+        .unwrap()
+        .gauge(&[0.002, 0.001, 0.0105, 0.0001, 0.001, 0.0005]);
+    assert_eq!(
+        line("disturbance gauge"),
+        format!(
+            "disturbance gauge {:.3}, driven by yaw_rate: outside W_d, the guarantee does not cover the next step",
+            r.value
+        )
+    );
+    assert_eq!(r.state, 2);
+}
+
+/// `set`'s header with prefix `prefix`, written into `dir` as `{name}.h`.
+fn write_header(dir: &Path, set: &TubeSet, name: &str, prefix: &str) -> PathBuf {
+    let path = dir.join(format!("{name}.h"));
+    let header = tubesynth::export::c_header(set, name, &"0".repeat(64), prefix);
+    std::fs::write(&path, header).unwrap();
+    path
+}
+
+/// A set synthesised from the default car with disturbance `d`.
+fn set_of(d: Disturbance) -> TubeSet {
+    let mut f = VehicleFile::parse(DEFAULT_VEHICLE).unwrap();
+    f.disturbance = d;
+    TubeSet::from_file(certified_set_file(&f, &mut |_| {}).unwrap().2).unwrap()
+}
+
+/// `n` disturbances w = G c with c uniform in [−1.4, 1.4]^m: about a sixth inside W_d.
+fn draws(set: &TubeSet, n: usize, seed: u64) -> Vec<[f64; 6]> {
+    let g = &set.file().disturbance.generators;
+    let m = g[0].len();
+    let mut state = seed;
+    let mut rnd = move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..n)
+        .map(|_| {
+            let c: Vec<f64> = (0..m).map(|_| 2.8 * rnd() - 1.4).collect();
+            std::array::from_fn(|i| (0..m).map(|j| g[i][j] * c[j]).sum())
+        })
+        .collect()
+}
+
+/// The header's gauge and driving state of each of `ws`, from a C99 program (and, with
+/// `cpp`, the same from C++17, which must agree).
+fn c_gauges(
+    dir: &Path,
+    header: &Path,
+    prefix: &str,
+    ws: &[[f64; 6]],
+    cpp: bool,
+) -> Vec<(f64, usize)> {
+    let rows: Vec<String> = ws
+        .iter()
+        .map(|w| format!("{{{}}}", w.map(f).join(", ")))
+        .collect();
+    let src = format!(
+        "#include <stdio.h>\n#include \"{}\"\n\
+         static const double W[{n}][6] = {{{}}};\n\
+         int main(void) {{\n    int k;\n    for (k = 0; k < {n}; ++k) {{\n        int s = -1;\n        \
+         double g = {prefix}_w_gauge(W[k], &s);\n        printf(\"%.17g %d\\n\", g, s);\n    }}\n    \
+         return 0;\n}}\n",
+        header.display(),
+        rows.join(",\n"),
+        n = ws.len(),
+    );
+    let c_src = dir.join(format!("gauge_{prefix}.c"));
+    std::fs::write(&c_src, &src).unwrap();
+    let strict_c = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"];
+    let out = compile_and_run(dir, "cc", &strict_c, &c_src);
+    if cpp {
+        let strict_cpp = [
+            "-std=c++17",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            "-x",
+            "c++",
+        ];
+        assert_eq!(out, compile_and_run(dir, "c++", &strict_cpp, &c_src));
+    }
+    out.lines()
+        .map(|l| {
+            let (g, s) = l.split_once(' ').unwrap();
+            (g.parse().unwrap(), s.parse().unwrap())
+        })
+        .collect()
+}
+
+#[test]
+fn the_exported_gauge_is_the_monitors_for_a_rate_a_box_and_a_parallelotope() {
+    let dir = temp_dir("export-gauge");
+    // the shipped Rate set, through the CLI
+    let set_path = repo("sets/gao2014.tube.ron");
+    let (code, out, err) = tubesynth_in(
+        &dir,
+        &[
+            "export",
+            set_path.to_str().unwrap(),
+            "--to",
+            "c",
+            "-o",
+            "rate.h",
+        ],
+    );
+    assert_eq!(code, Some(0), "{out}\n{err}");
+    let rate = TubeSet::load(&set_path).unwrap();
+    let boxed = set_of(Disturbance::PerStep(vec![
+        0.01, 0.01, 0.008, 0.0005, 0.003, 0.003,
+    ]));
+    // a lateral parallelotope with correlated vy_p and yaw_rate, within the gain's blocks
+    let g = |v: [f64; 6]| v.to_vec();
+    let parallelotope = set_of(Disturbance::Zonotope {
+        generators: vec![
+            g([0.008, 0.0, 0.006, 0.0, 0.0, 0.0]),
+            g([0.005, 0.0, -0.004, 0.0, 0.0, 0.0]),
+            g([0.0, 0.0, 0.0002, 0.0005, 0.0, 0.0]),
+            g([0.0, 0.0, 0.0, 0.0001, 0.003, 0.0]),
+            g([0.0, 0.008, 0.0, 0.0, 0.0, 0.0]),
+            g([0.0, 0.0, 0.0, 0.0, 0.0, 0.003]),
+        ],
+    });
+    assert_eq!(parallelotope.file().disturbance.generators[0].len(), 6);
+    let cases = [
+        (&rate, dir.join("rate.h"), "GAO2014", "Rate"),
+        (
+            &boxed,
+            write_header(&dir, &boxed, "box", "BOX"),
+            "BOX",
+            "PerStep",
+        ),
+        (
+            &parallelotope,
+            write_header(&dir, &parallelotope, "par", "PAR"),
+            "PAR",
+            "Zonotope",
+        ),
+    ];
+    for (k, (set, header, prefix, reading)) in cases.into_iter().enumerate() {
+        assert_eq!(set.file().disturbance.reading, reading);
+        let text = std::fs::read_to_string(&header).unwrap();
+        assert!(
+            text.contains(&format!("#define {prefix}_HAS_W_GAUGE 1")),
+            "{reading}"
+        );
+        assert!(
+            text.contains(&format!("No {prefix}_w_residual")),
+            "{reading}"
+        );
+        let mut ws = draws(set, 300, 7 + k as u64);
+        ws.push([0.0; 6]);
+        let mut gauge = DisturbanceGauge::new(set).unwrap();
+        assert!(gauge.is_basis(), "{reading}");
+        let c = c_gauges(&dir, &header, prefix, &ws, k == 0);
+        assert_eq!(c.len(), ws.len());
+        let mut inside = 0;
+        let mut states = [0usize; 6];
+        for (i, (w, &(c_value, c_state))) in ws.iter().zip(&c).enumerate() {
+            let r = gauge.gauge(w);
+            assert!(
+                (c_value - r.value).abs() <= 1e-12 * r.value.max(1e-300),
+                "{reading} w {i}: C {c_value:e}, Rust {:e}",
+                r.value
+            );
+            assert_eq!(
+                c_state, r.state,
+                "{reading} w {i}: the state driving the gauge"
+            );
+            inside += usize::from(r.value <= 1.0);
+            states[r.state] += 1;
+        }
+        // the draws reach both sides of W_d and every state drives some
+        assert!(inside > 10 && inside < 200, "{reading}: {inside} inside");
+        assert!(states.iter().all(|&n| n > 0), "{reading}: {states:?}");
+        assert_eq!(c[300], (0.0, 0), "{reading}: w = 0");
+    }
+}
+
+#[test]
+fn a_w_without_a_basis_gets_no_gauge_function_and_says_why() {
+    // a generator coupling the blocks is split: seven generators, no basis
+    let g = |v: [f64; 6]| v.to_vec();
+    let set = set_of(Disturbance::Zonotope {
+        generators: vec![
+            g([0.008, 0.0, 0.006, 0.0, 0.0, 0.0]),
+            g([0.005, 0.0, -0.004, 0.0, 0.0, 0.0]),
+            g([0.0, 0.0, 0.0002, 0.0005, 0.0, 0.0]),
+            g([0.0, 0.0, 0.0, 0.0001, 0.003, 0.0]),
+            g([0.002, 0.008, 0.0, 0.0, 0.0, 0.0]),
+            g([0.0, 0.0, 0.0, 0.0, 0.0, 0.003]),
+        ],
+    });
+    assert!(!DisturbanceGauge::new(&set).unwrap().is_basis());
+    let dir = temp_dir("export-no-gauge");
+    let header = write_header(&dir, &set, "zono", "ZONO");
+    let text = std::fs::read_to_string(&header).unwrap();
+    assert!(text.contains("#define ZONO_HAS_W_GAUGE 0"), "{text}");
+    assert!(
+        text.contains("No ZONO_w_gauge: W_d is a zonotope of 7 generators"),
+        "{text}"
+    );
+    assert!(!text.contains("ZONO_w_gauge(const"));
+    // the header still compiles, and a program can test for the gauge
+    let src = dir.join("no_gauge.c");
+    std::fs::write(
+        &src,
+        format!(
+            "#include <stdio.h>\n#include \"{}\"\nint main(void) {{\n#if ZONO_HAS_W_GAUGE\n    \
+             printf(\"gauge\\n\");\n#else\n    printf(\"no gauge\\n\");\n#endif\n    return 0;\n}}\n",
+            header.display()
+        ),
+    )
+    .unwrap();
+    let strict_c = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"];
+    assert_eq!(compile_and_run(&dir, "cc", &strict_c, &src), "no gauge\n");
 }

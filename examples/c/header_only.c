@@ -10,7 +10,9 @@
  *
  * main() runs tube_sample on three cases, then iterates the linear part of the error
  * dynamics, e+ = (Ad + Bd K) e, from the edge of Z's outer bound, to show the exported gain
- * contracting it.
+ * contracting it. When W_d has a basis (a box, a rate or a parallelotope; TUBE_HAS_W_GAUGE),
+ * it also gauges one measured disturbance w = xi_next - f_d(xi, u) in W_d, a fourth
+ * condition of the guarantee.
  *
  * Build (from the repository root):
  *   cargo run --release -- export sets/gao2014.tube.ron --to c --prefix TUBE -o tube_set.h
@@ -112,5 +114,18 @@ int main(void) {
     printf("linear error loop: |e_y| %.4f m -> %.2e m after 40 steps (%.1f s), "
            "inside Z's outer bound throughout %d\n",
            first, fabs(e[4]), 40 * TUBE_TS, stayed);
+#if TUBE_HAS_W_GAUGE
+    {
+        /* w = xi_next - f_d(xi, u) over one step, as a state estimator would measure it
+         * (f_d itself is not in the header: the C ABI's tsr_set_step_model has it) */
+        const double w[6] = {0.002, 0.001, 0.0105, 0.0001, 0.001, 0.0005};
+        int state = 0;
+        double gauge = TUBE_w_gauge(w, &state);
+        printf("disturbance gauge %.3f, driven by %s: %s\n", gauge, TUBE_STATE_NAMES[state],
+               gauge <= 1.0 + TUBE_W_GAUGE_TOL
+                   ? "inside W_d"
+                   : "outside W_d, the guarantee does not cover the next step");
+    }
+#endif
     return 0;
 }

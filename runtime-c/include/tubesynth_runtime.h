@@ -3,8 +3,9 @@
  *
  * Load a tube set file through the runtime's full check (schema, records, the Rakovic
  * certificate, the tightened sets), read its data, apply the ancillary law, step the
- * prediction model f_d, and run the tube MPC. Link with libtubesynth_runtime_c.a (plus
- * -lpthread -ldl -lm on Linux) or libtubesynth_runtime_c.so.
+ * prediction model f_d, run the tube MPC, and watch the tube's guarantee at run time (the
+ * monitor). Link with libtubesynth_runtime_c.a (plus -lpthread -ldl -lm on Linux) or
+ * libtubesynth_runtime_c.so.
  *
  * Conventions (docs/export.md has the whole story):
  *  - Every function returns a tsr_status (TSR_OK = 0) or, for a constructor, a handle that is
@@ -16,9 +17,10 @@
  *  - NaN or infinity in any input is refused with TSR_ERR_NOT_FINITE; a NULL required pointer
  *    with TSR_ERR_NULL. No Rust panic crosses this boundary (TSR_ERR_INTERNAL).
  *  - Handles are owned by the caller and freed with their tsr_*_free; freeing NULL is a no-op.
- *    A tsr_mpc keeps its own copy of the set, so the tsr_set may be freed after tsr_mpc_new.
+ *    A tsr_mpc keeps its own copy of the set, so the tsr_set may be freed after tsr_mpc_new;
+ *    so does a tsr_monitor after tsr_monitor_new.
  *  - Threads: a tsr_set is immutable and may be read from several threads at once. A tsr_mpc
- *    may move between threads but must not be used by two at the same time.
+ *    or a tsr_monitor may move between threads but must not be used by two at the same time.
  *
  * Written by hand; runtime-c/tests/layout.rs checks every struct's size and offsets and every
  * constant against the Rust definitions, and runtime-c/tests/c_programs.rs compiles this header
@@ -74,6 +76,33 @@ extern "C" {
 #define TSR_PLAN_NOT_CONVERGED 2 /* SQP hit its iteration limit; the last iterate */
 #define TSR_PLAN_FALLBACK 3      /* the QP failed: the shifted previous plan; see reason */
 
+/* tsr_monitor_status.reason: why the guarantee does not cover the coming steps. The
+ * reasons are numbered as the runtime lists them (tubesynth_runtime::monitor::REASONS), so
+ * tsr_monitor_stats.reason_counts[TSR_VOID_SLACK] counts the steps that used slack. */
+#define TSR_VOID_NONE (-1)                    /* guaranteed */
+#define TSR_VOID_NOT_ANCHORED 0               /* no re-anchoring (xi_bar := xi) yet */
+#define TSR_VOID_SLACK 1                      /* the plan used its slack */
+#define TSR_VOID_NOMINAL_OUTSIDE_TIGHTENED 2  /* xi_bar not in the tightened set, or u_bar
+                                                 not in U_bar, without slack (row) */
+#define TSR_VOID_OUTSIDE_ENVELOPE 3           /* the measured xi left the envelope (row) */
+#define TSR_VOID_INPUT_CLIPPED 4              /* the applied u is not u_bar + K e (input) */
+#define TSR_VOID_DISTURBANCE_OUTSIDE 5        /* w = xi_next - f_d(xi, u) left W_d (state,
+                                                 gauge) */
+#define TSR_VOID_NOMINAL_OFF_MODEL 6          /* xi_bar did not move by f_d */
+#define TSR_VOID_NO_MEMBER 7                  /* no family member applies */
+#define TSR_VOID_ERROR_OUTSIDE_Z 8            /* e left Z while every condition held: a
+                                                 soundness failure of the tool */
+#define TSR_N_VOID_REASONS 9
+
+/* tsr_verdict.failed: one bit per condition of the step that failed (all, not only the first). */
+#define TSR_FAILED_SLACK 0x01u                /* the plan used slack */
+#define TSR_FAILED_NOMINAL_OUTSIDE 0x02u      /* xi_bar not in the tightened set, or u_bar
+                                                 not in U_bar */
+#define TSR_FAILED_OUTSIDE_ENVELOPE 0x04u     /* xi not in the envelope */
+#define TSR_FAILED_CLIPPED 0x08u              /* u is not u_bar + K e */
+#define TSR_FAILED_DISTURBANCE 0x10u          /* w not in W_d */
+#define TSR_FAILED_OFF_MODEL 0x20u            /* xi_bar did not move by f_d */
+
 typedef struct tsr_error {
     int32_t code;                          /* a TSR_* status */
     char message[TSR_ERROR_MESSAGE_LEN];   /* NUL-terminated UTF-8, "" when code is TSR_OK */
@@ -83,6 +112,8 @@ typedef struct tsr_error {
 typedef struct tsr_set tsr_set;
 /* A tube MPC on a set (opaque). */
 typedef struct tsr_mpc tsr_mpc;
+/* The run-time monitor of a set's guarantee (opaque). */
+typedef struct tsr_monitor tsr_monitor;
 
 /* Sizes and scalars of a set. */
 typedef struct tsr_set_info {
@@ -144,6 +175,84 @@ typedef struct tsr_plan {
     uint32_t qp_resolves;          /* out: QPs the active-set solver handed to Clarabel */
     char reason[TSR_REASON_LEN];   /* out: why, for TSR_PLAN_FALLBACK; "" otherwise */
 } tsr_plan;
+
+/* Monitor settings: fill with tsr_monitor_settings_default, then change fields. */
+typedef struct tsr_monitor_settings {
+    size_t window;                 /* steps of the windowed largest gauge, 1 ... 1000000 */
+    double slack_tol;              /* a slack at or below this is none (>= 0) */
+    double nominal_tol;            /* relative tolerance of xi_bar in the tightened set and
+                                      u_bar in U_bar (>= 0) */
+    double model_tol;              /* relative tolerance of xi_bar_{k+1} = f_d(xi_bar_k,
+                                      u_bar_k) (>= 0) */
+    double input_tol;              /* absolute tolerance of u = u_bar + K e (>= 0) */
+    int32_t restart_on_containment; /* 1: the guarantee restarts at any step whose e in Z is
+                                       confirmed; 0 (the default): only at a re-anchoring */
+} tsr_monitor_settings;
+
+/* What the controller did at step k and what was measured after it. */
+typedef struct tsr_observation {
+    double xi[6];                  /* the measured xi_k */
+    double u[3];                   /* the input applied over the step */
+    double xi_next[6];             /* the measured xi_{k+1} */
+    double xi_bar[6];              /* the plan's nominal xi_bar_k */
+    double u_bar[3];               /* the plan's nominal u_bar_k */
+    double slack;                  /* the plan's slack (0 when every soft constraint held) */
+    double psi_dot_d;              /* the road heading rate the nominal's f_d used */
+    int32_t reanchored;            /* 1: xi_bar_k was set to xi_k at this step; 0: not */
+} tsr_observation;
+
+/*
+ * The status for the coming steps. Guaranteed: every condition of the guarantee held since
+ * the last re-anchoring, so e = xi - xi_bar stays in Z; void: one failed at step since, and
+ * no later step is covered until the next re-anchoring. The guarantee is about the model
+ * plus W_d and the measured state: it says nothing about a sensor it is not given.
+ * Fields that do not apply to the reason are -1 (state, row, input) and 0.0 (gauge).
+ */
+typedef struct tsr_monitor_status {
+    int32_t guaranteed;            /* 1: guaranteed; 0: void */
+    uint64_t since;                /* the step whose condition failed; 0 when guaranteed */
+    int32_t reason;                /* TSR_VOID_* (TSR_VOID_NONE when guaranteed) */
+    int32_t state;                 /* DISTURBANCE_OUTSIDE: the state driving the gauge */
+    int32_t row;                   /* NOMINAL_OUTSIDE_TIGHTENED: the row of the tightened
+                                      state set, then U_bar's (upper, lower per input);
+                                      OUTSIDE_ENVELOPE: the envelope's row */
+    int32_t input;                 /* INPUT_CLIPPED: the input */
+    double gauge;                  /* DISTURBANCE_OUTSIDE: the gauge of w in W_d (> 1) */
+    char reason_text[TSR_REASON_LEN]; /* one line, NUL-terminated UTF-8, e.g. "w left W in
+                                         yaw_rate by 30 % (gauge 1.300)"; "" when
+                                         guaranteed */
+} tsr_monitor_status;
+
+/* One step's verdict. */
+typedef struct tsr_verdict {
+    uint64_t step;                 /* k (0 for the first observation) */
+    int32_t guaranteed;            /* 1: e_k was covered by the guarantee */
+    int32_t in_z;                  /* 1: e_k = xi_k - xi_bar_k is in Z (exact test) */
+    int32_t soundness_failure;     /* 1: covered, yet outside Z (a defect of the tool) */
+    double w[6];                   /* w_k = xi_{k+1} - f_d(xi_k, u_k) */
+    double gauge;                  /* the smallest lambda with w_k in lambda W_d (in: <= 1) */
+    int32_t gauge_state;           /* the state driving it */
+    double gauge_by_state[6];      /* the gauge per state */
+    uint32_t failed;               /* TSR_FAILED_* bits: the conditions of step k that
+                                      failed */
+    tsr_monitor_status status;     /* the status for e_{k+1} onwards */
+} tsr_verdict;
+
+/* Counts since tsr_monitor_new or tsr_monitor_reset. */
+typedef struct tsr_monitor_stats {
+    uint64_t steps;                /* steps observed */
+    uint64_t guaranteed_steps;     /* steps whose e was covered by the guarantee */
+    uint64_t guaranteed_in_z;      /* of them, with e in Z (equals guaranteed_steps) */
+    uint64_t soundness_failures;   /* covered steps with e not in Z (must be 0) */
+    uint64_t in_z;                 /* steps with e in Z, covered or not */
+    uint64_t reanchors;            /* re-anchorings observed */
+    uint64_t reason_counts[TSR_N_VOID_REASONS]; /* per TSR_VOID_*, the steps at which that
+                                                   condition failed */
+    uint64_t w_outside_by_state[6]; /* steps with w not in W_d, by the state driving it */
+    double max_gauge[6];           /* the largest gauge per state */
+    double window_max_gauge[6];    /* the largest gauge per state over the last window
+                                      steps */
+} tsr_monitor_stats;
 
 /* The runtime's version, e.g. "0.1.0" (static storage). */
 const char *tsr_version(void);
@@ -209,6 +318,31 @@ int32_t tsr_mpc_step(tsr_mpc *mpc, const double xi0[6], const double u_prev[3],
 int32_t tsr_mpc_reset(tsr_mpc *mpc, tsr_error *err);
 /* Track reference[6] from the next step on; NULL: (0, v_bar, 0, 0, 0, 0). */
 int32_t tsr_mpc_set_reference(tsr_mpc *mpc, const double *reference, tsr_error *err);
+
+/* ---- the run-time monitor ---- */
+
+int32_t tsr_monitor_settings_default(tsr_monitor_settings *out, tsr_error *err);
+/* A monitor of set's guarantee; settings NULL means the defaults. It keeps what it needs
+ * (the row names of its reasons included), so set may be freed afterwards. NULL when
+ * refused. The status starts void (TSR_VOID_NOT_ANCHORED) until a re-anchoring. */
+tsr_monitor *tsr_monitor_new(const tsr_set *set, const tsr_monitor_settings *settings,
+                             tsr_error *err);
+void tsr_monitor_free(tsr_monitor *monitor);
+/* Observe step k (one call per step, in order); the verdict into *out when out is not
+ * NULL. A void guarantee is not an error: it is the verdict's status. */
+int32_t tsr_monitor_observe(tsr_monitor *monitor, const tsr_observation *observation,
+                            tsr_verdict *out, tsr_error *err);
+/* The status for the coming steps. */
+int32_t tsr_monitor_status_get(const tsr_monitor *monitor, tsr_monitor_status *out,
+                               tsr_error *err);
+/* The counts so far (the windowed maxima computed now). */
+int32_t tsr_monitor_stats_get(const tsr_monitor *monitor, tsr_monitor_stats *out,
+                              tsr_error *err);
+/* Forget every step and count: the next observation must be a re-anchoring to be covered. */
+int32_t tsr_monitor_reset(tsr_monitor *monitor, tsr_error *err);
+/* The short name of a TSR_VOID_* reason, e.g. "disturbance_outside"; "guaranteed" for
+ * TSR_VOID_NONE (static storage). */
+const char *tsr_void_reason_name(int32_t reason);
 
 #ifdef __cplusplus
 }

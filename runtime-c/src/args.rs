@@ -37,6 +37,18 @@ pub fn finite(xs: &[f64], what: &str) -> Result<(), Failure> {
     }
 }
 
+/// The finite number `x`, or [`TSR_ERR_NOT_FINITE`] naming it.
+pub fn scalar(x: f64, what: &str) -> Result<(), Failure> {
+    if x.is_finite() {
+        Ok(())
+    } else {
+        Err(Failure::new(
+            TSR_ERR_NOT_FINITE,
+            format!("{what} is {x} (must be finite)"),
+        ))
+    }
+}
+
 /// The `N` finite doubles at `p` (a C array `double what[N]`).
 ///
 /// # Safety

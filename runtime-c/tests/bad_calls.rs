@@ -1,6 +1,7 @@
 //! The error paths of the C ABI, called as C would call them: a missing file, a tampered set,
-//! NaN, NULL handles and buffers, short buffers, bad settings and obstacles. Each must return
-//! its code with a message naming the cause, and write nothing.
+//! NaN, NULL handles and buffers, short buffers, bad settings and obstacles, bad monitor
+//! observations and settings. Each must return its code with a message naming the cause,
+//! and write nothing.
 
 mod common;
 
@@ -8,6 +9,7 @@ use common::repo;
 use std::ffi::{c_char, CStr, CString};
 use std::ptr::{null, null_mut};
 use tubesynth_runtime_c::error::*;
+use tubesynth_runtime_c::monitor::*;
 use tubesynth_runtime_c::mpc::*;
 use tubesynth_runtime_c::set::*;
 use tubesynth_runtime_c::{TsrError, TsrMpcSettings, TsrObstacle, TsrPlan, TsrSetInfo};
@@ -329,6 +331,221 @@ fn bad_settings_are_refused_with_the_field() {
         assert_eq!(
             CStr::from_ptr(tubesynth_runtime_c::tsr_status_name(TSR_ERR_SET)).to_str(),
             Ok("TSR_ERR_SET")
+        );
+    }
+}
+
+/// An observation at v̄ on f_d with w = 0, re-anchored (every condition holds).
+fn calm_observation(set: *const TsrSet) -> TsrObservation {
+    let xi = [0.0, 13.9, 0.0, 0.0, 0.0, 0.0];
+    let mut next = [0.0; 6];
+    let mut e = new_error();
+    let code = unsafe {
+        tsr_set_step_model(
+            set,
+            xi.as_ptr(),
+            [0.0; 3].as_ptr(),
+            0.0,
+            next.as_mut_ptr(),
+            &mut e,
+        )
+    };
+    assert_eq!(code, TSR_OK, "{}", message(&e));
+    TsrObservation {
+        xi,
+        u: [0.0; 3],
+        xi_next: next,
+        xi_bar: xi,
+        u_bar: [0.0; 3],
+        slack: 0.0,
+        psi_dot_d: 0.0,
+        reanchored: 1,
+    }
+}
+
+fn blank_verdict() -> TsrVerdict {
+    // every field set to something the monitor never writes
+    let mut v: TsrVerdict = unsafe { std::mem::zeroed() };
+    v.step = 77;
+    v.gauge = -5.0;
+    v
+}
+
+#[test]
+fn the_monitor_refuses_null_handles_observations_and_outputs() {
+    unsafe {
+        tsr_monitor_free(null_mut());
+        let mut e = new_error();
+        assert!(tsr_monitor_new(null(), null(), &mut e).is_null());
+        assert_eq!(e.code, TSR_ERR_NULL);
+        assert!(message(&e).contains("set"), "{}", message(&e));
+        assert_eq!(
+            tsr_monitor_settings_default(null_mut(), &mut e),
+            TSR_ERR_NULL
+        );
+        let set = good_set();
+        let obs = calm_observation(set);
+        let mut v = blank_verdict();
+        let code = tsr_monitor_observe(null_mut(), &obs, &mut v, &mut e);
+        assert_eq!(code, TSR_ERR_NULL);
+        assert!(message(&e).contains("monitor"), "{}", message(&e));
+        let monitor = tsr_monitor_new(set, null(), &mut e);
+        assert!(!monitor.is_null(), "{}", message(&e));
+        // the monitor keeps what it needs of the set
+        tsr_set_free(set);
+        let code = tsr_monitor_observe(monitor, null(), &mut v, &mut e);
+        assert_eq!(code, TSR_ERR_NULL);
+        assert!(message(&e).contains("observation"), "{}", message(&e));
+        assert_eq!((v.step, v.gauge), (77, -5.0), "nothing written");
+        let mut status: TsrMonitorStatus = std::mem::zeroed();
+        let mut stats = TsrMonitorStats::default();
+        assert_eq!(
+            tsr_monitor_status_get(null(), &mut status, &mut e),
+            TSR_ERR_NULL
+        );
+        assert_eq!(
+            tsr_monitor_status_get(monitor, null_mut(), &mut e),
+            TSR_ERR_NULL
+        );
+        assert_eq!(
+            tsr_monitor_stats_get(null(), &mut stats, &mut e),
+            TSR_ERR_NULL
+        );
+        assert_eq!(
+            tsr_monitor_stats_get(monitor, null_mut(), &mut e),
+            TSR_ERR_NULL
+        );
+        assert_eq!(tsr_monitor_reset(null_mut(), &mut e), TSR_ERR_NULL);
+        // a refused observation was not counted
+        assert_eq!(tsr_monitor_stats_get(monitor, &mut stats, &mut e), TSR_OK);
+        assert_eq!(stats.steps, 0);
+        // before any re-anchoring nothing is claimed
+        assert_eq!(tsr_monitor_status_get(monitor, &mut status, &mut e), TSR_OK);
+        assert_eq!(
+            (status.guaranteed, status.reason, status.since),
+            (0, TSR_VOID_NOT_ANCHORED, 0)
+        );
+        assert_eq!(
+            CStr::from_ptr(status.reason_text.as_ptr()).to_str(),
+            Ok("no re-anchoring yet")
+        );
+        // the verdict may be left out, and err too
+        assert_eq!(
+            tsr_monitor_observe(monitor, &obs, null_mut(), null_mut()),
+            TSR_OK
+        );
+        assert_eq!(tsr_monitor_status_get(monitor, &mut status, &mut e), TSR_OK);
+        assert_eq!((status.guaranteed, status.reason), (1, TSR_VOID_NONE));
+        assert_eq!(status.reason_text[0], 0);
+        assert_eq!(tsr_monitor_observe(monitor, &obs, &mut v, &mut e), TSR_OK);
+        assert_eq!((v.step, v.guaranteed, v.in_z, v.failed), (1, 1, 1, 0));
+        assert_eq!(tsr_monitor_reset(monitor, &mut e), TSR_OK);
+        assert_eq!(tsr_monitor_stats_get(monitor, &mut stats, &mut e), TSR_OK);
+        assert_eq!(stats, TsrMonitorStats::default());
+        tsr_monitor_free(monitor);
+    }
+}
+
+#[test]
+fn the_monitor_refuses_nan_in_every_array_naming_the_field() {
+    unsafe {
+        let set = good_set();
+        let mut e = new_error();
+        let monitor = tsr_monitor_new(set, null(), &mut e);
+        let good = calm_observation(set);
+        let mut v = blank_verdict();
+        type Poke = fn(&mut TsrObservation, f64);
+        let fields: [(&str, Poke); 7] = [
+            ("observation->xi[3]", |o, x| o.xi[3] = x),
+            ("observation->u[2]", |o, x| o.u[2] = x),
+            ("observation->xi_next[5]", |o, x| o.xi_next[5] = x),
+            ("observation->xi_bar[0]", |o, x| o.xi_bar[0] = x),
+            ("observation->u_bar[1]", |o, x| o.u_bar[1] = x),
+            ("observation->slack", |o, x| o.slack = x),
+            ("observation->psi_dot_d", |o, x| o.psi_dot_d = x),
+        ];
+        for (name, poke) in fields {
+            for bad in [f64::NAN, f64::NEG_INFINITY] {
+                let mut o = good;
+                poke(&mut o, bad);
+                let code = tsr_monitor_observe(monitor, &o, &mut v, &mut e);
+                assert_eq!(code, TSR_ERR_NOT_FINITE, "{name}");
+                assert!(message(&e).contains(name), "{name}: {}", message(&e));
+            }
+        }
+        let mut o = good;
+        o.reanchored = 2;
+        let code = tsr_monitor_observe(monitor, &o, &mut v, &mut e);
+        assert_eq!(code, TSR_ERR_INPUT);
+        assert!(message(&e).contains("reanchored = 2"), "{}", message(&e));
+        assert_eq!((v.step, v.gauge), (77, -5.0), "nothing written");
+        let mut stats = TsrMonitorStats::default();
+        tsr_monitor_stats_get(monitor, &mut stats, &mut e);
+        assert_eq!(stats.steps, 0, "no refused observation was counted");
+        tsr_monitor_free(monitor);
+        tsr_set_free(set);
+    }
+}
+
+#[test]
+fn invalid_monitor_settings_are_refused_with_the_field() {
+    unsafe {
+        let set = good_set();
+        let mut e = new_error();
+        let mut base: TsrMonitorSettings = std::mem::zeroed();
+        assert_eq!(tsr_monitor_settings_default(&mut base, &mut e), TSR_OK);
+        assert_eq!((base.window, base.restart_on_containment), (200, 0));
+        type Poke = fn(&mut TsrMonitorSettings);
+        let cases: [(Poke, i32, &str); 7] = [
+            (|s| s.window = 0, TSR_ERR_SETTINGS, "settings.window"),
+            (
+                |s| s.window = usize::MAX,
+                TSR_ERR_SETTINGS,
+                "settings.window",
+            ),
+            (
+                |s| s.slack_tol = -1e-6,
+                TSR_ERR_SETTINGS,
+                "settings.slack_tol",
+            ),
+            (
+                |s| s.input_tol = -0.5,
+                TSR_ERR_SETTINGS,
+                "settings.input_tol",
+            ),
+            (
+                |s| s.nominal_tol = f64::NAN,
+                TSR_ERR_NOT_FINITE,
+                "settings.nominal_tol",
+            ),
+            (
+                |s| s.model_tol = f64::INFINITY,
+                TSR_ERR_NOT_FINITE,
+                "settings.model_tol",
+            ),
+            (
+                |s| s.restart_on_containment = -1,
+                TSR_ERR_SETTINGS,
+                "settings.restart_on_containment",
+            ),
+        ];
+        for (poke, code, name) in cases {
+            let mut s = base;
+            poke(&mut s);
+            assert!(tsr_monitor_new(set, &s, &mut e).is_null(), "{name}");
+            assert_eq!(e.code, code, "{name}: {}", message(&e));
+            assert!(message(&e).contains(name), "{name}: {}", message(&e));
+        }
+        let monitor = tsr_monitor_new(set, &base, &mut e);
+        assert!(!monitor.is_null(), "{}", message(&e));
+        tsr_monitor_free(monitor);
+        tsr_set_free(set);
+        assert_eq!(
+            CStr::from_ptr(tubesynth_runtime_c::monitor::tsr_void_reason_name(
+                TSR_VOID_DISTURBANCE_OUTSIDE
+            ))
+            .to_str(),
+            Ok("disturbance_outside")
         );
     }
 }

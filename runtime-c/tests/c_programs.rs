@@ -1,7 +1,8 @@
 //! `examples/c/controller.c` built against the static library, as C99 and as C++17 (which
 //! compiles `tubesynth_runtime.h` both ways, with -Werror): its 100-step closed loop runs, its
 //! first plan equals the Rust API's to 1e-9, both builds print the same loop, and it refuses
-//! a missing or tampered set file with the code and message.
+//! a missing or tampered set file with the code and message. `examples/c/monitor.c`, built
+//! both ways, prints each change of the monitor's status and its counts.
 
 mod common;
 
@@ -9,10 +10,11 @@ use common::{compile, repo, run, temp_dir, C99, CXX17};
 use std::path::PathBuf;
 use tubesynth_runtime::{Mpc, MpcSettings, Obstacle, TubeSet};
 
-/// The example built as `lang` ("c" or "cpp") into a directory of the test `test`'s own.
-fn controller(lang: &str, test: &str) -> PathBuf {
+/// `examples/c/{name}.c` built as `lang` ("c" or "cpp") into a directory of the test `test`'s
+/// own.
+fn example(name: &str, lang: &str, test: &str) -> PathBuf {
     let dir = temp_dir(&format!("{test}-{lang}"));
-    let exe = dir.join("controller");
+    let exe = dir.join(name);
     let (compiler, flags) = if lang == "c" {
         ("cc", C99)
     } else {
@@ -21,11 +23,16 @@ fn controller(lang: &str, test: &str) -> PathBuf {
     compile(
         compiler,
         flags,
-        &[&repo("examples/c/controller.c")],
+        &[&repo(&format!("examples/c/{name}.c"))],
         true,
         &exe,
     );
     exe
+}
+
+/// The controller example built as `lang`.
+fn controller(lang: &str, test: &str) -> PathBuf {
+    example("controller", lang, test)
 }
 
 fn numbers(line: &str) -> Vec<f64> {
@@ -163,4 +170,50 @@ fn the_example_refuses_a_missing_or_tampered_set_with_the_code() {
     assert_eq!(code, Some(1));
     assert!(err.contains("TSR_ERR_SET"), "{err}");
     assert_eq!(err.trim().lines().count(), 1, "{err}");
+}
+
+#[test]
+fn the_monitor_example_prints_each_status_change_and_the_counts() {
+    let (c, cpp) = (
+        example("monitor", "c", "monitor"),
+        example("monitor", "cpp", "monitor"),
+    );
+    let (code, out, err) = run(&c, &["sets/gao2014.tube.ron"]);
+    assert_eq!(code, Some(0), "{out}\n{err}");
+    let (code, out_cpp, err) = run(&cpp, &["sets/gao2014.tube.ron"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(out, out_cpp, "C and C++ print the same");
+    let lines: Vec<&str> = out.lines().collect();
+    // nothing is claimed before the first re-anchoring; the gust from step 11 voids the
+    // guarantee for step 12 on, naming the state and the gauge; the re-anchoring at 25
+    // restores it
+    assert_eq!(
+        lines[..4],
+        [
+            "step 0: void since 0 — no re-anchoring yet",
+            "step 1: guaranteed",
+            "step 12: void since 11 — w left W in yaw_rate by 30 % (gauge 1.300)",
+            "step 26: guaranteed",
+        ],
+        "{out}"
+    );
+    assert_eq!(lines.len(), 5, "{out}");
+    for part in [
+        "monitor: 40 steps, 27 guaranteed (27 in Z), 0 soundness failures, 2 re-anchorings;",
+        "largest gauge 1.300 in yaw_rate;",
+        "w outside W by state: yaw_rate 10;",
+        "failed conditions: disturbance_outside 10",
+    ] {
+        assert!(lines[4].contains(part), "{part:?} not in {}", lines[4]);
+    }
+    // without the gust, every step after the first re-anchoring is covered
+    let (code, out, _) = run(&c, &["sets/gao2014.tube.ron", "--steps", "11"]);
+    assert_eq!(code, Some(0));
+    assert!(
+        out.contains("monitor: 11 steps, 11 guaranteed (11 in Z)") && out.contains("none\n"),
+        "{out}"
+    );
+    let (code, _, err) = run(&c, &["sets/missing.tube.ron"]);
+    assert_eq!(code, Some(1));
+    assert!(err.contains("TSR_ERR_IO"), "{err}");
 }

@@ -1,14 +1,18 @@
 //! The hand-written header against the Rust definitions: a C program prints every struct's
 //! size and field offsets and every constant as the C compiler sees them, and each must equal
-//! Rust's. A field added, moved or retyped on one side only fails here.
+//! Rust's (the set, the MPC and the monitor's structs). A field added, moved or retyped on one side only fails here.
 
 mod common;
 
 use common::{compile, run, temp_dir, C99};
 use std::mem::{offset_of, size_of};
 use tubesynth_runtime_c::error as e;
+use tubesynth_runtime_c::monitor as mon;
 use tubesynth_runtime_c::mpc as m;
-use tubesynth_runtime_c::{TsrError, TsrMpcSettings, TsrObstacle, TsrPlan, TsrSetInfo};
+use tubesynth_runtime_c::{
+    TsrError, TsrMonitorSettings, TsrMonitorStats, TsrMonitorStatus, TsrMpcSettings,
+    TsrObservation, TsrObstacle, TsrPlan, TsrSetInfo, TsrVerdict,
+};
 
 #[test]
 fn the_header_matches_the_rust_layout_and_constants() {
@@ -19,6 +23,11 @@ fn the_header_matches_the_rust_layout_and_constants() {
     size("tsr_obstacle", size_of::<TsrObstacle>());
     size("tsr_mpc_settings", size_of::<TsrMpcSettings>());
     size("tsr_plan", size_of::<TsrPlan>());
+    size("tsr_monitor_settings", size_of::<TsrMonitorSettings>());
+    size("tsr_observation", size_of::<TsrObservation>());
+    size("tsr_monitor_status", size_of::<TsrMonitorStatus>());
+    size("tsr_verdict", size_of::<TsrVerdict>());
+    size("tsr_monitor_stats", size_of::<TsrMonitorStats>());
     macro_rules! offsets {
         ($c:literal, $t:ty, $($f:ident),+) => {
             $(expected.push((format!("offsetof({}, {})", $c, stringify!($f)), offset_of!($t, $f)));)+
@@ -75,6 +84,68 @@ fn the_header_matches_the_rust_layout_and_constants() {
         qp_resolves,
         reason
     );
+    offsets!(
+        "tsr_monitor_settings",
+        TsrMonitorSettings,
+        window,
+        slack_tol,
+        nominal_tol,
+        model_tol,
+        input_tol,
+        restart_on_containment
+    );
+    offsets!(
+        "tsr_observation",
+        TsrObservation,
+        xi,
+        u,
+        xi_next,
+        xi_bar,
+        u_bar,
+        slack,
+        psi_dot_d,
+        reanchored
+    );
+    offsets!(
+        "tsr_monitor_status",
+        TsrMonitorStatus,
+        guaranteed,
+        since,
+        reason,
+        state,
+        row,
+        input,
+        gauge,
+        reason_text
+    );
+    offsets!(
+        "tsr_verdict",
+        TsrVerdict,
+        step,
+        guaranteed,
+        in_z,
+        soundness_failure,
+        w,
+        gauge,
+        gauge_state,
+        gauge_by_state,
+        failed,
+        status
+    );
+    offsets!(
+        "tsr_monitor_stats",
+        TsrMonitorStats,
+        steps,
+        guaranteed_steps,
+        guaranteed_in_z,
+        soundness_failures,
+        in_z,
+        reanchors,
+        reason_counts,
+        w_outside_by_state,
+        max_gauge,
+        window_max_gauge
+    );
     let constants: &[(&str, i64)] = &[
         ("TSR_OK", e::TSR_OK.into()),
         ("TSR_ERR_NULL", e::TSR_ERR_NULL.into()),
@@ -100,6 +171,44 @@ fn the_header_matches_the_rust_layout_and_constants() {
         ("TSR_PLAN_CONVERGED", m::TSR_PLAN_CONVERGED.into()),
         ("TSR_PLAN_NOT_CONVERGED", m::TSR_PLAN_NOT_CONVERGED.into()),
         ("TSR_PLAN_FALLBACK", m::TSR_PLAN_FALLBACK.into()),
+        ("TSR_VOID_NONE", mon::TSR_VOID_NONE.into()),
+        ("TSR_VOID_NOT_ANCHORED", mon::TSR_VOID_NOT_ANCHORED.into()),
+        ("TSR_VOID_SLACK", mon::TSR_VOID_SLACK.into()),
+        (
+            "TSR_VOID_NOMINAL_OUTSIDE_TIGHTENED",
+            mon::TSR_VOID_NOMINAL_OUTSIDE_TIGHTENED.into(),
+        ),
+        (
+            "TSR_VOID_OUTSIDE_ENVELOPE",
+            mon::TSR_VOID_OUTSIDE_ENVELOPE.into(),
+        ),
+        ("TSR_VOID_INPUT_CLIPPED", mon::TSR_VOID_INPUT_CLIPPED.into()),
+        (
+            "TSR_VOID_DISTURBANCE_OUTSIDE",
+            mon::TSR_VOID_DISTURBANCE_OUTSIDE.into(),
+        ),
+        (
+            "TSR_VOID_NOMINAL_OFF_MODEL",
+            mon::TSR_VOID_NOMINAL_OFF_MODEL.into(),
+        ),
+        ("TSR_VOID_NO_MEMBER", mon::TSR_VOID_NO_MEMBER.into()),
+        (
+            "TSR_VOID_ERROR_OUTSIDE_Z",
+            mon::TSR_VOID_ERROR_OUTSIDE_Z.into(),
+        ),
+        ("TSR_N_VOID_REASONS", mon::TSR_N_VOID_REASONS as i64),
+        ("TSR_FAILED_SLACK", mon::TSR_FAILED_SLACK.into()),
+        (
+            "TSR_FAILED_NOMINAL_OUTSIDE",
+            mon::TSR_FAILED_NOMINAL_OUTSIDE.into(),
+        ),
+        (
+            "TSR_FAILED_OUTSIDE_ENVELOPE",
+            mon::TSR_FAILED_OUTSIDE_ENVELOPE.into(),
+        ),
+        ("TSR_FAILED_CLIPPED", mon::TSR_FAILED_CLIPPED.into()),
+        ("TSR_FAILED_DISTURBANCE", mon::TSR_FAILED_DISTURBANCE.into()),
+        ("TSR_FAILED_OFF_MODEL", mon::TSR_FAILED_OFF_MODEL.into()),
         ("TSR_N_STATES", 6),
         ("TSR_N_INPUTS", 3),
     ];

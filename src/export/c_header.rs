@@ -1,11 +1,12 @@
 //! The C99 header of a tube set: layout macros, the data as `static const double` arrays
-//! (row-major, each number printed so that it reads back bit for bit), and two allocation-free
-//! `static inline` functions, the ancillary law and the tightened-state test.
+//! (row-major, each number printed so that it reads back bit for bit), and allocation-free
+//! `static inline` functions: the ancillary law, the tightened-state test and, when W_d has a
+//! basis, the gauge of a disturbance in W_d ([`super::w_gauge`]).
 //!
-//! Every number is Rust's shortest round-trip form (`{:?}`: the fewest digits that parse back
-//! to the same double), which a C compiler's correctly rounded decimal conversion reads back
-//! exactly; it always carries a `.` or an exponent, so C reads it as a double.
+//! Every number is written by [`super::c_text`], so that it reads back bit for bit.
 
+use super::c_text::{array_1d, array_2d, num};
+use super::w_gauge::write_w_gauge;
 use std::fmt::Write;
 use tubesynth_runtime::TubeSet;
 use tubesynth_runtime::CLIP_TOLERANCE;
@@ -29,10 +30,6 @@ pub fn c_identifier(name: &str) -> String {
     s
 }
 
-fn num(x: f64) -> String {
-    format!("{x:?}")
-}
-
 fn c_string(s: &str) -> String {
     let escaped: String = s
         .chars()
@@ -44,22 +41,6 @@ fn c_string(s: &str) -> String {
         })
         .collect();
     format!("\"{escaped}\"")
-}
-
-fn array_1d(out: &mut String, comment: &str, decl: &str, xs: &[f64]) {
-    let body: Vec<String> = xs.iter().map(|&x| num(x)).collect();
-    let _ = writeln!(out, "/* {comment} */");
-    let _ = writeln!(out, "static const double {decl} = {{{}}};", body.join(", "));
-}
-
-fn array_2d(out: &mut String, comment: &str, decl: &str, rows: &[Vec<f64>]) {
-    let _ = writeln!(out, "/* {comment} */");
-    let _ = writeln!(out, "static const double {decl} = {{");
-    for r in rows {
-        let body: Vec<String> = r.iter().map(|&x| num(x)).collect();
-        let _ = writeln!(out, "    {{{}}},", body.join(", "));
-    }
-    let _ = writeln!(out, "}};");
 }
 
 fn names(out: &mut String, p: &str, what: &str, list: &[String]) {
@@ -218,6 +199,13 @@ pub fn c_header(set: &TubeSet, source: &str, sha256: &str, prefix: &str) -> Stri
          for (i = 0; i < 6; ++i) {{\n            v += {p}_STATE_A[r][i] * xi[i];\n        }}\n        \
          if (!(v <= {p}_STATE_B[r] + tol)) {{\n            return 0;\n        }}\n    }}\n    return 1;\n}}\n"
     );
+    write_w_gauge(&mut o, set, p);
+    let _ = writeln!(
+        o,
+        "/* No {p}_w_residual: w = xi_next - f_d(xi, u) needs f_d's tyre term g(xi), which this\n \
+         * header does not carry (it has Ad, Bd and Gamma only); the C ABI's tsr_set_step_model and\n \
+         * tsr_monitor_observe compute it. */\n"
+    );
     let _ = writeln!(o, "#endif /* {p}_H */");
     o
 }
@@ -233,22 +221,5 @@ mod tests {
         assert_eq!(c_identifier("2car"), "_2CAR");
         assert_eq!(c_identifier("μ"), "_");
         assert_eq!(c_identifier(""), "_");
-    }
-
-    #[test]
-    fn numbers_read_back_as_the_same_double() {
-        for x in [
-            0.1,
-            -1.8832815981922917,
-            1e-300,
-            5e-324,
-            1.0,
-            -0.0,
-            123456789.0,
-        ] {
-            let s = num(x);
-            assert!(s.contains('.') || s.contains('e'), "{s}");
-            assert_eq!(s.parse::<f64>().unwrap().to_bits(), x.to_bits(), "{s}");
-        }
     }
 }

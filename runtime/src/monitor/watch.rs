@@ -49,18 +49,24 @@ impl Default for MonitorSettings {
 }
 
 impl MonitorSettings {
-    /// Ranges.
+    /// Ranges; the error names the field.
     pub fn validate(&self) -> Result<(), MonitorError> {
-        let ok = |x: f64| x.is_finite() && x >= 0.0;
-        if self.window == 0
-            || !ok(self.slack_tol)
-            || !ok(self.nominal_tol)
-            || !ok(self.model_tol)
-            || !ok(self.input_tol)
-        {
+        if self.window == 0 {
             return Err(MonitorError::Settings(
-                "window ≥ 1 and finite non-negative tolerances".into(),
+                "window: must be at least 1 step".into(),
             ));
+        }
+        for (field, x) in [
+            ("slack_tol", self.slack_tol),
+            ("nominal_tol", self.nominal_tol),
+            ("model_tol", self.model_tol),
+            ("input_tol", self.input_tol),
+        ] {
+            if !(x.is_finite() && x >= 0.0) {
+                return Err(MonitorError::Settings(format!(
+                    "{field}: must be finite and ≥ 0, is {x}"
+                )));
+            }
         }
         Ok(())
     }
