@@ -1,13 +1,16 @@
 //! One `Monitor::observe` step on the shipped set (W_d = Γ box(w_max), a parallelotope: the
 //! exact gauge is ‖T⁻¹w‖∞ scaled): a typical step, whose e the cheap tests place in Z, and a
 //! step whose e lies 0.1 % inside Z's boundary, decided by the polar-facet gauge. The goal is
-//! ≤ 5 µs per typical step (docs/performance.md); the monitor's construction is timed too.
+//! ≤ 5 µs per typical step (docs/performance.md); the monitor's construction is timed too, and
+//! the lateral block's gauge at that point by the polar facets and by the Clarabel LP they spare.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::path::PathBuf;
 use tubesynth_runtime::model::{Input, State};
-use tubesynth_runtime::monitor::{Monitor, MonitorSettings, StepObservation};
+use tubesynth_runtime::monitor::{
+    LinfLp, Monitor, MonitorSettings, PolarGauge, PolarOutcome, StepObservation,
+};
 use tubesynth_runtime::TubeSet;
 
 /// A step from ξ̄ + e on f_d with w = G c added (c ∈ [−1, 1]^6), without re-anchoring.
@@ -54,6 +57,21 @@ fn bench(c: &mut Criterion) {
         }
     }
     let near = observation(&set, d.map(|x| x * lo * 0.999), [0.0; 6]);
+    let lat = &set.file().tube.blocks[0];
+    let g = nalgebra::DMatrix::from_fn(4, lat.generators[0].len(), |i, j| lat.generators[i][j]);
+    let x: Vec<f64> = lat.states.iter().map(|&s| d[s] * lo * 0.999).collect();
+    let mut polar = PolarGauge::new(&g).expect("a lateral block");
+    let tight = |l: f64, u: f64| u - l <= 1e-10 * u;
+    c.bench_function("gauge_lateral_block_polar_facets", |b| {
+        b.iter(|| match polar.query(&x, &tight) {
+            PolarOutcome::Bounds { upper, .. } => black_box(upper),
+            PolarOutcome::GaveUp => panic!("the polar gauge gave up"),
+        })
+    });
+    let mut lp = LinfLp::new(&g).expect("a lateral block");
+    c.bench_function("gauge_lateral_block_clarabel_lp", |b| {
+        b.iter(|| black_box(lp.gauge(&x).expect("solved").0))
+    });
     c.bench_function("monitor_new_shipped_set", |b| {
         b.iter(|| black_box(Monitor::new(&set, MonitorSettings::default()).expect("a monitor")))
     });
