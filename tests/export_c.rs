@@ -7,11 +7,10 @@
 
 mod common;
 
-use common::{temp_dir, tubesynth_in};
+use common::{set_with, temp_dir, tubesynth_in, zonotope_w, SMALL_BOX};
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use tubesynth::io::certified_set_file;
-use tubesynth::vehicle::{Disturbance, VehicleFile, DEFAULT_VEHICLE};
+use tubesynth::vehicle::Disturbance;
 use tubesynth_runtime::monitor::DisturbanceGauge;
 use tubesynth_runtime::TubeSet;
 
@@ -267,13 +266,6 @@ fn write_header(dir: &Path, set: &TubeSet, name: &str, prefix: &str) -> PathBuf 
     path
 }
 
-/// A set synthesised from the default car with disturbance `d`.
-fn set_of(d: Disturbance) -> TubeSet {
-    let mut f = VehicleFile::parse(DEFAULT_VEHICLE).unwrap();
-    f.disturbance = d;
-    TubeSet::from_file(certified_set_file(&f, &mut |_| {}).unwrap().2).unwrap()
-}
-
 /// `n` disturbances w = G c with c uniform in [−1.4, 1.4]^m: about a sixth inside W_d.
 fn draws(set: &TubeSet, n: usize, seed: u64) -> Vec<[f64; 6]> {
     let g = &set.file().disturbance.generators;
@@ -358,21 +350,9 @@ fn the_exported_gauge_is_the_monitors_for_a_rate_a_box_and_a_parallelotope() {
     );
     assert_eq!(code, Some(0), "{out}\n{err}");
     let rate = TubeSet::load(&set_path).unwrap();
-    let boxed = set_of(Disturbance::PerStep(vec![
-        0.01, 0.01, 0.008, 0.0005, 0.003, 0.003,
-    ]));
+    let boxed = set_with(Disturbance::PerStep(SMALL_BOX.to_vec()));
     // a lateral parallelotope with correlated vy_p and yaw_rate, within the gain's blocks
-    let g = |v: [f64; 6]| v.to_vec();
-    let parallelotope = set_of(Disturbance::Zonotope {
-        generators: vec![
-            g([0.008, 0.0, 0.006, 0.0, 0.0, 0.0]),
-            g([0.005, 0.0, -0.004, 0.0, 0.0, 0.0]),
-            g([0.0, 0.0, 0.0002, 0.0005, 0.0, 0.0]),
-            g([0.0, 0.0, 0.0, 0.0001, 0.003, 0.0]),
-            g([0.0, 0.008, 0.0, 0.0, 0.0, 0.0]),
-            g([0.0, 0.0, 0.0, 0.0, 0.0, 0.003]),
-        ],
-    });
+    let parallelotope = set_with(zonotope_w(false));
     assert_eq!(parallelotope.file().disturbance.generators[0].len(), 6);
     let cases = [
         (&rate, dir.join("rate.h"), "GAO2014", "Rate"),
@@ -432,17 +412,7 @@ fn the_exported_gauge_is_the_monitors_for_a_rate_a_box_and_a_parallelotope() {
 #[test]
 fn a_w_without_a_basis_gets_no_gauge_function_and_says_why() {
     // a generator coupling the blocks is split: seven generators, no basis
-    let g = |v: [f64; 6]| v.to_vec();
-    let set = set_of(Disturbance::Zonotope {
-        generators: vec![
-            g([0.008, 0.0, 0.006, 0.0, 0.0, 0.0]),
-            g([0.005, 0.0, -0.004, 0.0, 0.0, 0.0]),
-            g([0.0, 0.0, 0.0002, 0.0005, 0.0, 0.0]),
-            g([0.0, 0.0, 0.0, 0.0001, 0.003, 0.0]),
-            g([0.002, 0.008, 0.0, 0.0, 0.0, 0.0]),
-            g([0.0, 0.0, 0.0, 0.0, 0.0, 0.003]),
-        ],
-    });
+    let set = set_with(zonotope_w(true));
     assert!(!DisturbanceGauge::new(&set).unwrap().is_basis());
     let dir = temp_dir("export-no-gauge");
     let header = write_header(&dir, &set, "zono", "ZONO");

@@ -5,16 +5,15 @@
 
 mod common;
 
-use common::Rng;
+use common::{set_with, zonotope_w, Rng, SMALL_BOX};
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
-use tubesynth::io::certified_set_file;
 use tubesynth::polytope::Zonotope;
 use tubesynth::sim::closed_loop::{Context, Controller};
 use tubesynth::sim::monte_carlo::{run_trials, ControllerSummary};
 use tubesynth::sim::Scenario;
-use tubesynth::vehicle::{Disturbance, VehicleFile, DEFAULT_VEHICLE};
+use tubesynth::vehicle::Disturbance;
 use tubesynth_runtime::model::{Input, State};
 use tubesynth_runtime::monitor::{
     Monitor, MonitorSettings, MonitorStatus, StepObservation, VoidReason,
@@ -27,12 +26,6 @@ fn repo(p: &str) -> PathBuf {
 
 fn default_set() -> TubeSet {
     TubeSet::load(&repo("sets/gao2014.tube.ron")).unwrap()
-}
-
-fn set_of(d: Disturbance) -> TubeSet {
-    let mut f = VehicleFile::parse(DEFAULT_VEHICLE).unwrap();
-    f.disturbance = d;
-    TubeSet::from_file(certified_set_file(&f, &mut |_| {}).unwrap().2).unwrap()
 }
 
 /// A step from ξ on f_d with w = G c added, planned from ξ̄ = ξ (re-anchored) or from the
@@ -55,10 +48,10 @@ fn step(set: &TubeSet, xi: [f64; 6], c: &[f64], reanchored: bool) -> StepObserva
 
 #[test]
 fn w_just_outside_w_voids_the_step_naming_the_state_and_its_gauge() {
-    let box_w = [0.01, 0.01, 0.008, 0.0005, 0.003, 0.003];
+    let box_w = SMALL_BOX;
     for (set, name) in [
         (default_set(), "rate (a parallelotope)"),
-        (set_of(Disturbance::PerStep(box_w.to_vec())), "box"),
+        (set_with(Disturbance::PerStep(box_w.to_vec())), "box"),
     ] {
         for state in 0..6 {
             let mut m = Monitor::new(&set, MonitorSettings::default()).unwrap();
@@ -108,17 +101,7 @@ fn w_just_outside_w_voids_the_step_naming_the_state_and_its_gauge() {
 #[test]
 fn a_general_zonotope_w_is_gauged_by_its_lp() {
     // a generator coupling the blocks is split: seven generators, no basis
-    let g = |v: [f64; 6]| v.to_vec();
-    let set = set_of(Disturbance::Zonotope {
-        generators: vec![
-            g([0.008, 0.0, 0.006, 0.0, 0.0, 0.0]),
-            g([0.005, 0.0, -0.004, 0.0, 0.0, 0.0]),
-            g([0.0, 0.0, 0.0002, 0.0005, 0.0, 0.0]),
-            g([0.0, 0.0, 0.0, 0.0001, 0.003, 0.0]),
-            g([0.002, 0.008, 0.0, 0.0, 0.0, 0.0]),
-            g([0.0, 0.0, 0.0, 0.0, 0.0, 0.003]),
-        ],
-    });
+    let set = set_with(zonotope_w(true));
     let mut m = Monitor::new(&set, MonitorSettings::default()).unwrap();
     assert!(!m.exact_gauge());
     let xi = [0.0, set.v_nominal(), 0.0, 0.0, 0.0, 0.0];
@@ -306,6 +289,8 @@ fn pacejka_runs_have_containment_one_among_guaranteed_steps() {
         "paper_8_3",
         "speed_sweep_pacejka",
         "speed_sweep",
+        "paper_7_1_identified",
+        "paper_7_2_identified",
     ] {
         for restart in [false, true] {
             eprintln!("{}", pacejka_soundness(name, restart));

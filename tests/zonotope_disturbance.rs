@@ -4,49 +4,29 @@
 
 mod common;
 
-use common::{temp_dir, tubesynth_in};
+use common::{car_with, temp_dir, tubesynth_in, zonotope_w, SMALL_BOX};
 use std::path::{Path, PathBuf};
 use tubesynth::io::{certified_set_file, verify};
 use tubesynth::sim::closed_loop::{Context, Controller};
 use tubesynth::sim::monte_carlo::{run_trials, ControllerSummary};
 use tubesynth::sim::Scenario;
-use tubesynth::vehicle::{Disturbance, VehicleFile, DEFAULT_VEHICLE};
+use tubesynth::vehicle::{Disturbance, DEFAULT_VEHICLE};
 use tubesynth_runtime::{FileFormat, SchemaError, TubeSet};
 
 fn repo(p: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
 }
 
-const BOX: [f64; 6] = [0.01, 0.01, 0.008, 0.0005, 0.003, 0.003];
-
-fn with(d: Disturbance) -> VehicleFile {
-    let mut f = VehicleFile::parse(DEFAULT_VEHICLE).unwrap();
-    f.disturbance = d;
-    f
-}
-
-/// A lateral parallelotope with correlated vy_p and yaw_rate, and one generator that couples
-/// vy_p with vx_p across the blocks.
-fn zonotope() -> Disturbance {
-    let g = |v: [f64; 6]| v.to_vec();
-    Disturbance::Zonotope {
-        generators: vec![
-            g([0.008, 0.0, 0.006, 0.0, 0.0, 0.0]),
-            g([0.005, 0.0, -0.004, 0.0, 0.0, 0.0]),
-            g([0.0, 0.0, 0.0002, 0.0005, 0.0, 0.0]),
-            g([0.0, 0.0, 0.0, 0.0001, 0.003, 0.0]),
-            g([0.002, 0.008, 0.0, 0.0, 0.0, 0.0]),
-            g([0.0, 0.0, 0.0, 0.0, 0.0, 0.003]),
-        ],
-    }
-}
-
 #[test]
 fn a_zonotope_of_the_box_axes_is_the_box() {
-    let per_step = with(Disturbance::PerStep(BOX.to_vec()));
-    let zono = with(Disturbance::Zonotope {
+    let per_step = car_with(Disturbance::PerStep(SMALL_BOX.to_vec()));
+    let zono = car_with(Disturbance::Zonotope {
         generators: (0..6)
-            .map(|j| (0..6).map(|i| if i == j { BOX[j] } else { 0.0 }).collect())
+            .map(|j| {
+                (0..6)
+                    .map(|i| if i == j { SMALL_BOX[j] } else { 0.0 })
+                    .collect()
+            })
             .collect(),
     });
     let (_, _, a) = certified_set_file(&per_step, &mut |_| {}).unwrap();
@@ -54,12 +34,12 @@ fn a_zonotope_of_the_box_axes_is_the_box() {
     assert_eq!(a.tube.blocks, b.tube.blocks);
     assert_eq!(a.tube.box_radius, b.tube.box_radius);
     assert_eq!(b.disturbance.reading, "Zonotope");
-    assert_eq!(b.disturbance.w_max, BOX.to_vec());
+    assert_eq!(b.disturbance.w_max, SMALL_BOX.to_vec());
 }
 
 #[test]
 fn a_zonotope_set_file_verifies_loads_and_refuses_tampering() {
-    let f = with(zonotope());
+    let f = car_with(zonotope_w(true));
     let (_, margin, tf) = certified_set_file(&f, &mut |_| {}).unwrap();
     assert!(margin > 1.0, "{margin}");
     verify(&tf).unwrap();
@@ -104,7 +84,7 @@ fn a_zonotope_set_file_verifies_loads_and_refuses_tampering() {
 
 #[test]
 fn with_w_drawn_inside_a_zonotope_every_guaranteed_step_is_in_the_tube() {
-    let f = with(zonotope());
+    let f = car_with(zonotope_w(true));
     let (_, _, tf) = certified_set_file(&f, &mut |_| {}).unwrap();
     let set = TubeSet::from_file(tf).unwrap();
     let mut sc = Scenario::load(&repo("examples/scenarios/paper_7_1_model.ron")).unwrap();

@@ -312,13 +312,7 @@ pub fn run(args: IdentifyArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, 
             path: label.clone(),
             message: e.to_string(),
         })?;
-        let file_radius: Vec<f64> = design
-            .w_generators
-            .abs()
-            .column_sum()
-            .iter()
-            .copied()
-            .collect();
+        let file_radius = design.w_radius();
         let svg = render_svg(&identification_figure(&id, &file_radius))
             .map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))?;
         write(path, &svg)?;

@@ -132,13 +132,7 @@ fn w_report(d: &Disturbance, design: &TubeDesign) -> WReport {
         reading: d.reading().name().into(),
         w,
         generators,
-        w_d_radius: design
-            .w_generators
-            .abs()
-            .column_sum()
-            .iter()
-            .copied()
-            .collect(),
+        w_d_radius: design.w_radius(),
     }
 }
 
@@ -401,13 +395,7 @@ pub fn identify(
             Disturbance::Zonotope { generators } => Some(generators.clone()),
             _ => None,
         },
-        w_d_radius: new_design
-            .w_generators
-            .abs()
-            .column_sum()
-            .iter()
-            .copied()
-            .collect(),
+        w_d_radius: new_design.w_radius(),
         stats: state_stats(&res.e, &all, &locate),
         file_w: w_report(&f.disturbance, &design),
         trials: (train_trials.len(), with.len() - train_trials.len()),

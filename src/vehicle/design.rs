@@ -136,6 +136,16 @@ impl TubeDesign {
         })
     }
 
+    /// The half-widths of W_d's box hull, per state.
+    pub fn w_radius(&self) -> Vec<f64> {
+        self.w_generators
+            .abs()
+            .column_sum()
+            .iter()
+            .copied()
+            .collect()
+    }
+
     /// J̄ as a dynamic matrix.
     pub fn jbar(&self) -> DMatrix<f64> {
         DMatrix::from_fn(6, 6, |i, j| self.bounds.jbar[(i, j)])

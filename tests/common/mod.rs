@@ -130,3 +130,46 @@ pub fn json_fixtures<T: serde::de::DeserializeOwned>(subdir: &str) -> Vec<T> {
         })
         .collect()
 }
+
+/// A small per-step box W that gives the default car a tube (about the paper's W read as a rate).
+pub const SMALL_BOX: [f64; 6] = [0.01, 0.01, 0.008, 0.0005, 0.003, 0.003];
+
+/// The default car with another disturbance.
+pub fn car_with(d: tubesynth::vehicle::Disturbance) -> tubesynth::vehicle::VehicleFile {
+    let mut f =
+        tubesynth::vehicle::VehicleFile::parse(tubesynth::vehicle::DEFAULT_VEHICLE).unwrap();
+    f.disturbance = d;
+    f
+}
+
+/// The checked set of the default car with another disturbance.
+pub fn set_with(d: tubesynth::vehicle::Disturbance) -> tubesynth_runtime::TubeSet {
+    let tf = tubesynth::io::certified_set_file(&car_with(d), &mut |_| {})
+        .unwrap()
+        .2;
+    tubesynth_runtime::TubeSet::from_file(tf).unwrap()
+}
+
+/// A zonotope W: a lateral parallelotope with correlated vy_p and yaw_rate, and (with
+/// `coupling`) a generator that couples vy_p with vx_p across the gain's blocks, which the
+/// engine splits (seven generators); without it, six generators within the blocks.
+pub fn zonotope_w(coupling: bool) -> tubesynth::vehicle::Disturbance {
+    let g = |v: [f64; 6]| v.to_vec();
+    tubesynth::vehicle::Disturbance::Zonotope {
+        generators: vec![
+            g([0.008, 0.0, 0.006, 0.0, 0.0, 0.0]),
+            g([0.005, 0.0, -0.004, 0.0, 0.0, 0.0]),
+            g([0.0, 0.0, 0.0002, 0.0005, 0.0, 0.0]),
+            g([0.0, 0.0, 0.0, 0.0001, 0.003, 0.0]),
+            g([
+                if coupling { 0.002 } else { 0.0 },
+                0.008,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ]),
+            g([0.0, 0.0, 0.0, 0.0, 0.0, 0.003]),
+        ],
+    }
+}
