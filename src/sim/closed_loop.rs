@@ -5,10 +5,12 @@
 //! re-plan state; take ξ̄_k, ū_k from the plan in effect; apply u_k = ū_k + K(ξ_k − ξ̄_k)
 //! (robust, clipped to U) or u_k = ū_k (nominal); advance the plant by Ts; add w_k.
 //!
-//! The tube guarantee (Proposition 2.5) is: if e_k = ξ_k − ξ̄_k ∈ Z, ξ̄_k ∈ Ξ̄, ū_k ∈ Ū and
-//! w_k ∈ W_d, then e_{k+1} ∈ Z — for the model f_d. A step is *guaranteed* when every step since
-//! the last re-anchoring met those conditions (and the plan in effect had zero slack); on the
-//! model plant every guaranteed step must have e_k ∈ Z, and any that does not is a bug.
+//! The tube guarantee (Proposition 2.5, SPEC §15) is: if e_k = ξ_k − ξ̄_k ∈ Z, ξ_k ∈ Ξ, ξ̄_k ∈ Ξ̄,
+//! ū_k ∈ Ū, no slack, u_k = ū_k + K e_k, the measured w_k = ξ_{k+1} − f_d(ξ_k, u_k) ∈ W_d and the
+//! nominal moves by f_d, then e_{k+1} ∈ Z — on any plant. Every run of a tube controller feeds
+//! the runtime's monitor after every step, and a step is *guaranteed* when it says so: every
+//! condition held since the last re-anchoring. Every guaranteed step must have e_k ∈ Z, on the
+//! Pacejka plant as on f_d, and one that does not is a bug.
 
 use super::clearance::{inside, signed_distance};
 use super::containment::Containment;
@@ -217,7 +219,8 @@ pub struct Context {
     pub monitor_settings: MonitorSettings,
     w_generators: DMatrix<f64>,
     steps: usize,
-    /// Proposition 2.5 applies: the plant is f_d and every w_k lies in W_d.
+    /// The plant is f_d and every drawn w_k lies in W_d: the monitor must then cover every
+    /// step but those its other conditions void.
     guarantee_applies: bool,
 }
 
@@ -269,8 +272,8 @@ impl Context {
         Ok(self)
     }
 
-    /// Whether the runs' guaranteed-step counts mean anything: the plant is f_d and the
-    /// disturbance lies in W_d.
+    /// Whether the premise w ∈ W_d holds by construction: the plant is f_d and the draws lie in
+    /// W_d (on any other plant the monitor measures it).
     pub fn guarantee_applies(&self) -> bool {
         self.guarantee_applies
     }
