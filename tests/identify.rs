@@ -242,18 +242,27 @@ fn skip_bad_rows_turns_a_nan_and_a_repeated_t_into_counted_splits() {
     std::fs::remove_dir_all(&d).ok();
 }
 
-#[test]
-fn simulate_log_then_identify_round_trips_on_the_model_plant() {
-    // paper_7_1 on f_d with w uniform in W_d = Γ box(w_max): the rate fit must find w_max
-    let d = temp_dir("id-roundtrip");
-    let scenario = std::fs::read_to_string(repo("examples/scenarios/paper_7_1_model.ron"))
+/// `examples/scenarios/<name>.ron` as `dir/sc.ron`, its vehicle path made absolute and each
+/// `(from, to)` replaced (each must occur).
+fn scenario_in(dir: &Path, name: &str, edits: &[(&str, &str)]) {
+    let mut text = std::fs::read_to_string(repo(&format!("examples/scenarios/{name}.ron")))
         .unwrap()
         .replace(
             "\"../vehicles/gao2014.ron\"",
             &format!("{:?}", repo("examples/vehicles/gao2014.ron")),
-        )
-        .replace("trials: 50", "trials: 12");
-    std::fs::write(d.join("sc.ron"), scenario).unwrap();
+        );
+    for (from, to) in edits {
+        assert!(text.contains(from), "{name}: no {from:?}");
+        text = text.replace(from, to);
+    }
+    std::fs::write(dir.join("sc.ron"), text).unwrap();
+}
+
+#[test]
+fn simulate_log_then_identify_round_trips_on_the_model_plant() {
+    // paper_7_1 on f_d with w uniform in W_d = Γ box(w_max): the rate fit must find w_max
+    let d = temp_dir("id-roundtrip");
+    scenario_in(&d, "paper_7_1_model", &[("trials: 50", "trials: 12")]);
     let (code, out, err) = tubesynth_in(
         &d,
         &[
@@ -307,15 +316,14 @@ fn a_familys_template_w_is_read_back_from_its_own_runs_on_the_model() {
     // Γ_j box(w_max); identified over the grid, the rate fit finds w_max again (a little more
     // where the identification's choice of member differs from the scheduler's, in overlaps)
     let d = temp_dir("id-family");
-    let scenario = std::fs::read_to_string(repo("examples/scenarios/speed_sweep.ron"))
-        .unwrap()
-        .replace(
-            "\"../vehicles/gao2014.ron\"",
-            &format!("{:?}", repo("examples/vehicles/gao2014.ron")),
-        )
-        .replace("trials: 10", "trials: 2")
-        .replace("controller: All", "controller: Family");
-    std::fs::write(d.join("sc.ron"), scenario).unwrap();
+    scenario_in(
+        &d,
+        "speed_sweep",
+        &[
+            ("trials: 10", "trials: 2"),
+            ("controller: All", "controller: Family"),
+        ],
+    );
     let (code, _, err) = tubesynth_in(&d, &["simulate", "sc.ron", "-o", "run", "--log", "logs"]);
     assert_eq!(code, Some(0), "{err}");
     let vehicle = repo("examples/vehicles/gao2014.ron");
