@@ -10,6 +10,7 @@
 
 #![warn(missing_docs)]
 
+pub mod campaign;
 pub mod cli;
 pub mod export;
 pub mod family;

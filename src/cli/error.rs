@@ -48,6 +48,9 @@ pub enum CliError {
     /// Inconsistent arguments.
     #[error("{0}")]
     Usage(String),
+    /// A campaign's shard or merge failed.
+    #[error("{0}")]
+    Campaign(#[from] crate::campaign::CampaignError),
     /// Writing to stdout failed.
     #[error("output: {0}")]
     Stdout(#[from] std::io::Error),

@@ -8,6 +8,7 @@ mod error;
 mod export;
 mod family;
 mod identify;
+mod merge;
 mod model;
 mod mrpi;
 mod plot;
@@ -51,6 +52,8 @@ pub enum Command {
     Family(family::FamilyArgs),
     /// Closed-loop runs of a scenario: Pacejka (or model) plant, robust and nominal MPC.
     Simulate(simulate::SimulateArgs),
+    /// A campaign's parts (`simulate --shard`) into its `summary.json` and `trials.csv`.
+    Merge(merge::MergeArgs),
     /// A verified set file for another controller: a self-contained C99 header.
     Export(export::ExportArgs),
     /// The disturbance set W from driving logs (one-step prediction errors), with its
@@ -71,6 +74,7 @@ pub fn run(cli: Cli, out: &mut dyn std::io::Write) -> Result<(), CliError> {
         Some(Command::Tune(args)) => tune::run(args, out).map(|_| ()),
         Some(Command::Family(args)) => family::run(args, out).map(|_| ()),
         Some(Command::Simulate(args)) => simulate::run(args, out).map(|_| ()),
+        Some(Command::Merge(args)) => merge::run(args, out).map(|_| ()),
         Some(Command::Export(args)) => export::run(args, out),
         Some(Command::Identify(args)) => identify::run(args, out).map(|_| ()),
     }

@@ -1,12 +1,15 @@
-//! `tubesynth simulate SCENARIO.ron [--set SETFILE] [--trials N] [--controller …] [-o DIR]`.
+//! `tubesynth simulate SCENARIO.ron [--set SETFILE] [--trials N] [--controller …] [-o DIR]
+//! [--shard I/N | --trial-range A..B]`.
 
 use super::family::FamilyArgs;
 use super::synth::{certified_set, load_vehicle};
 use super::CliError;
+use crate::campaign::{Identity, Part, TrialRange};
 use crate::io::verify;
+use crate::sim::closed_loop::RunResult;
 use crate::sim::closed_loop::{Context, Controller};
-use crate::sim::monte_carlo::run_trials;
-use crate::sim::report::{summaries, write_outputs, RunInfo};
+use crate::sim::monte_carlo::run_trial_range;
+use crate::sim::report::{summaries, tallies, trials_csv_rows, write_outputs, RunInfo};
 use crate::sim::scenario::{ControllerChoice, FamilySource, PlantChoice};
 use crate::sim::Scenario;
 use std::path::{Path, PathBuf};
@@ -40,6 +43,13 @@ pub struct SimulateArgs {
     /// not only at re-anchorings (docs/runtime.md, "The monitor").
     #[arg(long)]
     pub monitor_restart: bool,
+    /// Run shard I of N (0-based: `$SLURM_ARRAY_TASK_ID/N`) of the campaign's trials and write
+    /// its part file into the output directory, for `tubesynth merge` (docs/campaigns.md).
+    #[arg(long, value_name = "I/N", conflicts_with = "trial_range")]
+    pub shard: Option<String>,
+    /// Run trials A..B (half-open) of the campaign and write their part file.
+    #[arg(long, value_name = "A..B")]
+    pub trial_range: Option<String>,
 }
 
 /// `--controller`.
@@ -127,6 +137,63 @@ fn load_family(
     Ok(Some((family, path.display().to_string())))
 }
 
+/// The campaign this run belongs to: its scenario, every set in use, the options that change
+/// results.
+fn campaign_identity(
+    ctx: &Context,
+    scenario_bytes: &[u8],
+    trials: usize,
+    controllers: &[Controller],
+    args: &SimulateArgs,
+) -> Identity {
+    let canonical = |s: &TubeSet| serde_json::to_string(s.file()).unwrap_or_default();
+    let mut sets = vec![canonical(&ctx.robust_set)];
+    if let Some(f) = &ctx.family {
+        sets.extend(f.family.members().iter().map(canonical));
+    }
+    Identity::new(
+        &ctx.scenario.name,
+        scenario_bytes,
+        &sets,
+        trials,
+        controllers.iter().map(|c| c.name().to_string()).collect(),
+        args.monitor_restart,
+    )
+}
+
+/// A shard's output: its part file, and the one line that says where and how large.
+fn write_part(
+    dir: &Path,
+    identity: Identity,
+    range: TrialRange,
+    info: RunInfo,
+    runs: &[RunResult],
+    wall: f64,
+    out: &mut dyn std::io::Write,
+) -> Result<PathBuf, CliError> {
+    let serialising = Instant::now();
+    let part = Part {
+        format: crate::campaign::part::FORMAT.into(),
+        campaign: identity,
+        trials: range,
+        run: info,
+        tallies: tallies(runs),
+        trials_csv: trials_csv_rows(runs),
+    };
+    let (path, bytes) = part.write(dir)?;
+    let cost = serialising.elapsed().as_secs_f64();
+    writeln!(
+        out,
+        "{} runs in {wall:.1} s; wrote {} ({bytes} bytes, {:.0} bytes per trial, written in {:.1} ms: {:.3} % of the runs' time)",
+        runs.len(),
+        path.display(),
+        bytes as f64 / range.len() as f64,
+        cost * 1e3,
+        100.0 * cost / wall.max(1e-9)
+    )?;
+    Ok(path)
+}
+
 fn clear(d: Option<f64>) -> String {
     d.map_or("-".into(), |d| format!("{d:.3}"))
 }
@@ -161,12 +228,23 @@ pub fn run(args: SimulateArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, 
             args.scenario.display()
         )));
     }
-    let (set, set_label) = load_set(&args, &sc)?;
-    let dir = args
-        .output
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("out").join(&sc.name));
     let trials = sc.trials;
+    let part_range = match (&args.shard, &args.trial_range) {
+        (Some(s), _) => Some(TrialRange::parse_shard(s, trials)?),
+        (None, Some(r)) => Some(TrialRange::parse_range(r, trials)?),
+        (None, None) => None,
+    };
+    let scenario_bytes = std::fs::read(&args.scenario)
+        .map_err(|e| scenario_error(&args.scenario, format!("cannot read: {e}")))?;
+    let (set, set_label) = load_set(&args, &sc)?;
+    let dir = args.output.clone().unwrap_or_else(|| {
+        let d = PathBuf::from("out").join(&sc.name);
+        if part_range.is_some() {
+            d.join("parts")
+        } else {
+            d
+        }
+    });
     let family = load_family(&args.scenario, &sc, &dir, out)?;
     let mut ctx = Context::new(sc, set).map_err(|e| scenario_error(&args.scenario, e))?;
     ctx.monitor_settings.restart_on_containment = args.monitor_restart;
@@ -180,17 +258,30 @@ pub fn run(args: SimulateArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, 
             .with_family(family)
             .map_err(|e| scenario_error(&args.scenario, e))?;
     }
+    let range = part_range.unwrap_or(TrialRange::all(trials));
+    let identity = campaign_identity(&ctx, &scenario_bytes, trials, &controllers, &args);
     writeln!(
         out,
-        "scenario {} on {set_label}: {trials} trial(s) × {} controller(s), {} steps of {} s",
+        "scenario {} on {set_label}: {} trial(s){} × {} controller(s), {} steps of {} s",
         ctx.scenario.name,
+        range.len(),
+        part_range.map_or(String::new(), |r| format!(
+            " ({r} of the campaign's {trials}, campaign {})",
+            &identity.id[..12]
+        )),
         controllers.len(),
         ctx.steps(),
         ctx.robust_set.ts()
     )?;
     let started = Instant::now();
-    let runs = run_trials(&ctx, &controllers, trials, true, args.log.as_deref())
-        .map_err(|e| scenario_error(&args.scenario, e))?;
+    let runs = run_trial_range(
+        &ctx,
+        &controllers,
+        range.start..range.end,
+        true,
+        args.log.as_deref(),
+    )
+    .map_err(|e| scenario_error(&args.scenario, e))?;
     let wall = started.elapsed().as_secs_f64();
     let s = &ctx.settings;
     let info = RunInfo {
@@ -206,7 +297,13 @@ pub fn run(args: SimulateArgs, out: &mut dyn std::io::Write) -> Result<PathBuf, 
         replan_every: ctx.scenario.replan_every,
         horizon: [s.hp, s.hc, s.hi],
         wall_time_s: wall,
+        campaign: identity.id.clone(),
+        campaign_trials: trials,
+        missing_trials: Vec::new(),
     };
+    if part_range.is_some() {
+        return write_part(&dir, identity, range, info, &runs, wall, out);
+    }
     let written = write_outputs(&dir, &ctx, &runs, &info).map_err(CliError::Usage)?;
     writeln!(out, "{} runs in {wall:.1} s", runs.len())?;
     writeln!(

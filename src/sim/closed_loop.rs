@@ -121,7 +121,7 @@ pub struct TraceVerdict {
 }
 
 /// Containment while one family member was active.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MemberRun {
     /// The member's v̄ (m/s).
     pub v_nominal: f64,
@@ -286,7 +286,8 @@ impl Context {
     /// The draws of trial `i` (seed + i).
     pub fn realisation(&self, trial: usize) -> Realisation {
         let mut noise = super::noise::Noise::new(self.scenario.seed.wrapping_add(trial as u64));
-        let scale = self.scenario.disturbance.scale();
+        let setup = self.scenario.trial_setup(trial);
+        let scale = self.scenario.disturbance.scale() * setup.w_scale;
         let m = match self.scenario.disturbance.given() {
             Some(d) => d.given_generators(&self.robust_set.model().gamma).ncols(),
             None => self.w_generators.ncols(),
@@ -296,8 +297,8 @@ impl Context {
             .collect();
         let ts = self.robust_set.ts();
         let nominal_mu = self.robust_set.model().model.params.mu;
-        let setup = self.scenario.trial_setup(trial);
-        let mu = match (&self.scenario.friction, setup.mu) {
+        let friction = setup.friction.as_ref().unwrap_or(&self.scenario.friction);
+        let mu = match (friction, setup.mu) {
             (_, Some(mu)) => vec![mu; self.steps],
             (friction, None) => match friction {
                 Friction::Nominal => vec![nominal_mu; self.steps],
@@ -427,7 +428,12 @@ impl Context {
             }
             let cog = check(&mut r, &xi);
             r.path.push(cog);
-            let mu = sc.friction.at_position(xi[5]).unwrap_or(real.mu[k]);
+            let mu = setup
+                .friction
+                .as_ref()
+                .unwrap_or(&sc.friction)
+                .at_position(xi[5])
+                .unwrap_or(real.mu[k]);
             mu_true.push(mu);
             // μ̂ reads the true μ `delay` steps ago
             let mu_hat = mu_true[k.saturating_sub(delay)];

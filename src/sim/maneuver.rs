@@ -19,7 +19,7 @@
 //! half-width, as every scenario obstacle does.
 
 use super::noise::Noise;
-use super::scenario::{Initial, ScenarioObstacle};
+use super::scenario::{Friction, Initial, ScenarioObstacle};
 use serde::{Deserialize, Serialize};
 
 /// Half the car's length, added to every cone ellipse's semi-axis along the road, m.
@@ -75,6 +75,10 @@ pub struct TrialSetup {
     pub speed_profile: Vec<(f64, f64)>,
     /// The trial's constant road μ (`None`: the scenario's friction).
     pub mu: Option<f64>,
+    /// The trial's drawn friction (`randomise`; `None`: the scenario's).
+    pub friction: Option<Friction>,
+    /// The factor on the scenario's disturbance scale (`randomise`; 1 otherwise).
+    pub w_scale: f64,
 }
 
 fn cone(s_o: f64, y_o: f64, a_o: f64, b_o: f64) -> ScenarioObstacle {
@@ -160,6 +164,8 @@ impl Maneuvers {
             },
             speed_profile,
             mu,
+            friction: None,
+            w_scale: 1.0,
         }
     }
 }

@@ -4,10 +4,11 @@
 //! - [`plant`], [`tyre`], [`force_control`]: the four-wheel Pacejka plant and its low-level
 //!   force controller; [`road`]: the centre line.
 //! - [`scenario`]: the scenario file; [`noise`]: the seeded draws; [`maneuver`]: randomised
-//!   manoeuvres per trial.
+//!   manoeuvres per trial; [`randomise`]: randomised scenarios for validation campaigns.
 //! - [`closed_loop`]: one run (MPC every N steps, ancillary law every step) and its metrics;
 //!   [`containment`]: exact e ∈ Z; [`clearance`]: distances to the obstacles.
-//! - [`monte_carlo`]: trials in parallel and the summary; [`report`]: `summary.json`,
+//! - [`monte_carlo`]: trials in parallel and the summary, read off a [`tally`] (exactly
+//!   mergeable, with [`histogram`]s) with the campaign [`rates`]; [`report`]: `summary.json`,
 //!   `trials.csv` and the SVG figures.
 
 pub mod clearance;
@@ -15,15 +16,19 @@ pub mod closed_loop;
 pub mod containment;
 pub mod figures;
 pub mod force_control;
+pub mod histogram;
 pub mod log_writer;
 pub mod maneuver;
 pub mod monte_carlo;
 pub mod noise;
 pub mod planner;
 pub mod plant;
+pub mod randomise;
+pub mod rates;
 pub mod report;
 pub mod road;
 pub mod scenario;
+pub mod tally;
 pub mod tyre;
 
 pub use closed_loop::{Context, Controller, RunResult};

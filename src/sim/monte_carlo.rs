@@ -5,15 +5,17 @@
 
 use super::closed_loop::{Context, Controller, MemberRun, RunResult};
 use super::log_writer::{log_csv, log_path};
+use super::rates::{Proportion, Rate};
+use super::tally::Tally;
 use super::SimError;
 use crate::io::write_atomic;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::path::Path;
-use tubesynth_runtime::monitor::MonitorStats;
 
-/// Median, 99th percentile and maximum.
+/// Median, 99th percentile and maximum (read from a histogram: within 10⁻³ relative of the
+/// sample's nearest-rank values, [`super::histogram`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct TimeStats {
     /// Median (ms).
@@ -114,6 +116,16 @@ pub struct ControllerSummary {
     pub per_member: Vec<MemberRun>,
     /// The largest |vx_p − v_ref| (m/s; 0 without a speed profile).
     pub max_speed_error: f64,
+    /// Trials with a CoG collision, with exact upper bounds on the rate ([`super::rates`]).
+    pub collision_rate: Option<Rate>,
+    /// The same for the CoP.
+    pub collision_cop_rate: Option<Rate>,
+    /// Trials that left the road (or were aborted), with exact upper bounds on the rate.
+    pub road_departure_rate: Option<Rate>,
+    /// Trials with ξ − ξ̄ ∈ Z at every step, with the exact two-sided 95 % interval.
+    pub contained_trials: Option<Proportion>,
+    /// Quantiles of the trials' smallest CoG clearance.
+    pub min_clearance_quantiles_m: ClearanceQuantiles,
 }
 
 /// One value per state, in state order.
@@ -170,31 +182,7 @@ impl VoidCounts {
     }
 }
 
-/// The per-member counts of `runs`, summed by (v̄, μ) and sorted by μ, then v̄.
-fn per_member(runs: &[&RunResult]) -> Vec<MemberRun> {
-    let mut out: Vec<MemberRun> = Vec::new();
-    for m in runs.iter().flat_map(|r| &r.per_member) {
-        match out
-            .iter_mut()
-            .find(|o| o.v_nominal == m.v_nominal && o.mu == m.mu)
-        {
-            Some(o) => {
-                o.steps += m.steps;
-                o.contained += m.contained;
-                o.guaranteed.0 += m.guaranteed.0;
-                o.guaranteed.1 += m.guaranteed.1;
-            }
-            None => out.push(m.clone()),
-        }
-    }
-    out.sort_by(|a, b| {
-        a.mu.total_cmp(&b.mu)
-            .then(a.v_nominal.total_cmp(&b.v_nominal))
-    });
-    out
-}
-
-fn frac(a: usize, b: usize) -> f64 {
+fn frac(a: u64, b: u64) -> f64 {
     if b == 0 {
         1.0
     } else {
@@ -202,62 +190,83 @@ fn frac(a: usize, b: usize) -> f64 {
     }
 }
 
+/// Quantiles of the trials' smallest CoG clearance, each rounded down to its histogram bucket
+/// (a lower bound within 10⁻³ relative; trials without obstacles are not counted).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ClearanceQuantiles {
+    /// Trials counted.
+    pub trials: u64,
+    /// 0.1 % of the trials came closer than this (m).
+    pub p0_1: Option<f64>,
+    /// 1 %.
+    pub p1: Option<f64>,
+    /// 5 %.
+    pub p5: Option<f64>,
+    /// The median.
+    pub p50: Option<f64>,
+}
+
 impl ControllerSummary {
     /// Of the runs of one controller.
     pub fn of(runs: &[&RunResult]) -> Self {
-        let finite_min = |xs: &mut dyn Iterator<Item = f64>| {
-            xs.filter(|x| x.is_finite())
-                .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.min(x))))
-        };
-        // trials may draw their own obstacles: per index, over the trials that have it
-        let n_obs = runs.iter().map(|r| r.clearances.len()).max().unwrap_or(0);
-        let times: Vec<f64> = runs
-            .iter()
-            .flat_map(|r| r.solve_ms.iter().copied())
-            .collect();
-        let steps = runs.iter().map(|r| r.steps).sum();
-        let guaranteed: usize = runs.iter().map(|r| r.guaranteed.0).sum();
-        let mut monitor: Option<MonitorStats> = None;
-        for m in runs.iter().filter_map(|r| r.monitor.as_ref()) {
-            match &mut monitor {
-                Some(s) => s.merge(m),
-                None => monitor = Some(*m),
-            }
-        }
-        let monitor = monitor.unwrap_or_default();
+        Self::from_tally(&Tally::of(runs.iter().copied()))
+    }
+
+    /// Read off a tally (of one process's trials, or merged from a campaign's parts).
+    pub fn from_tally(t: &Tally) -> Self {
+        let mut per_member = t.per_member.clone();
+        per_member.sort_by(|a, b| {
+            a.mu.total_cmp(&b.mu)
+                .then(a.v_nominal.total_cmp(&b.v_nominal))
+        });
+        let solve = &t.solve_time_ms;
+        let c = &t.min_clearance_m;
         Self {
-            trials: runs.len(),
-            collisions: runs.iter().filter(|r| r.collision).count(),
-            collisions_cop: runs.iter().filter(|r| r.collision_cop).count(),
-            min_clearance_cop: finite_min(&mut runs.iter().map(|r| r.min_clearance_cop)),
-            road_departures: runs.iter().filter(|r| r.road_departure).count(),
-            min_clearance: finite_min(&mut runs.iter().map(|r| r.min_clearance)),
-            min_clearance_per_obstacle: (0..n_obs)
-                .map(|i| finite_min(&mut runs.iter().filter_map(|r| r.clearances.get(i).copied())))
-                .collect(),
-            max_abs_e_y: runs.iter().map(|r| r.max_abs_e_y).fold(0.0, f64::max),
-            tube_containment: frac(runs.iter().map(|r| r.contained).sum(), steps),
-            max_box_ratio: runs.iter().map(|r| r.max_box_ratio).fold(0.0, f64::max),
-            guaranteed_steps: guaranteed,
-            guaranteed_containment: (guaranteed > 0)
-                .then(|| frac(runs.iter().map(|r| r.guaranteed.1).sum(), guaranteed)),
-            soundness_failures: monitor.soundness_failures,
-            w_outside_steps: PerState::of(monitor.w_outside_by_state),
-            max_gauge: PerState::of(monitor.max_gauge),
-            void_steps: VoidCounts::of(&monitor.reason_counts),
-            positive_slack_steps: runs.iter().map(|r| r.positive_slack_steps).sum(),
-            max_slack: runs.iter().map(|r| r.max_slack).fold(0.0, f64::max),
-            steps,
-            reanchors: runs.iter().map(|r| r.reanchors).sum(),
-            clipped_steps: runs.iter().map(|r| r.clipped_steps).sum(),
-            solve_time_ms: TimeStats::of(&times),
-            fallbacks: runs.iter().map(|r| r.fallbacks).sum(),
-            qp_resolves: runs.iter().map(|r| r.qp_resolves).sum(),
-            aborted: runs.iter().filter(|r| r.aborted.is_some()).count(),
-            switches: runs.iter().map(|r| r.switches).sum(),
-            no_member_steps: runs.iter().map(|r| r.no_member_steps).sum(),
-            per_member: per_member(runs),
-            max_speed_error: runs.iter().map(|r| r.max_speed_error).fold(0.0, f64::max),
+            trials: t.trials as usize,
+            collisions: t.collisions as usize,
+            collisions_cop: t.collisions_cop as usize,
+            min_clearance_cop: t.min_clearance_cop,
+            road_departures: t.road_departures as usize,
+            min_clearance: t.min_clearance,
+            min_clearance_per_obstacle: t.min_clearance_per_obstacle.clone(),
+            max_abs_e_y: t.max_abs_e_y,
+            tube_containment: frac(t.contained, t.steps),
+            max_box_ratio: t.max_box_ratio,
+            guaranteed_steps: t.guaranteed_steps as usize,
+            guaranteed_containment: (t.guaranteed_steps > 0)
+                .then(|| frac(t.guaranteed_contained, t.guaranteed_steps)),
+            soundness_failures: t.soundness_failures,
+            w_outside_steps: PerState::of(t.w_outside_by_state),
+            max_gauge: PerState::of(t.max_gauge),
+            void_steps: VoidCounts::of(&t.reason_counts),
+            positive_slack_steps: t.positive_slack_steps as usize,
+            max_slack: t.max_slack,
+            steps: t.steps as usize,
+            reanchors: t.reanchors as usize,
+            clipped_steps: t.clipped_steps as usize,
+            solve_time_ms: TimeStats {
+                median: solve.quantile(0.5).unwrap_or(0.0),
+                p99: solve.quantile(0.99).unwrap_or(0.0),
+                max: solve.max(),
+            },
+            fallbacks: t.fallbacks as usize,
+            qp_resolves: t.qp_resolves as usize,
+            aborted: t.aborted as usize,
+            switches: t.switches as usize,
+            no_member_steps: t.no_member_steps as usize,
+            per_member,
+            max_speed_error: t.max_speed_error,
+            collision_rate: Rate::of(t.collisions, t.trials),
+            collision_cop_rate: Rate::of(t.collisions_cop, t.trials),
+            road_departure_rate: Rate::of(t.road_departures, t.trials),
+            contained_trials: Proportion::of(t.contained_trials, t.trials),
+            min_clearance_quantiles_m: ClearanceQuantiles {
+                trials: c.len(),
+                p0_1: c.quantile_lower(0.001),
+                p1: c.quantile_lower(0.01),
+                p5: c.quantile_lower(0.05),
+                p50: c.quantile_lower(0.5),
+            },
         }
     }
 }
@@ -272,8 +281,20 @@ pub fn run_trials(
     progress: bool,
     log_dir: Option<&Path>,
 ) -> Result<Vec<RunResult>, SimError> {
+    run_trial_range(ctx, controllers, 0..trials, progress, log_dir)
+}
+
+/// [`run_trials`] for the trials of `range` only (a campaign's shard): each gives exactly the
+/// result it gives in the full run.
+pub fn run_trial_range(
+    ctx: &Context,
+    controllers: &[Controller],
+    range: std::ops::Range<usize>,
+    progress: bool,
+    log_dir: Option<&Path>,
+) -> Result<Vec<RunResult>, SimError> {
     let bar = if progress {
-        let b = ProgressBar::new((trials * controllers.len()) as u64);
+        let b = ProgressBar::new((range.len() * controllers.len()) as u64);
         if let Ok(style) =
             ProgressStyle::with_template("{bar:30} {pos}/{len} runs, {elapsed} ({eta} left)")
         {
@@ -287,7 +308,7 @@ pub fn run_trials(
         std::fs::create_dir_all(dir)
             .map_err(|e| SimError::Log(format!("{}: cannot create: {e}", dir.display())))?;
     }
-    let per_trial: Result<Vec<Vec<RunResult>>, SimError> = (0..trials)
+    let per_trial: Result<Vec<Vec<RunResult>>, SimError> = range
         .into_par_iter()
         .map(|i| {
             let real = ctx.realisation(i);

@@ -4,16 +4,17 @@
 use super::closed_loop::{Context, Controller, RunResult};
 use super::figures;
 use super::monte_carlo::ControllerSummary;
+use super::tally::Tally;
 use crate::io::write_atomic;
 use crate::plot::render_svg;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use tubesynth_runtime::model::STATE_NAMES;
 use tubesynth_runtime::MonitorStatus;
 
 /// What ran, for the summary's header.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunInfo {
     /// Scenario name.
     pub scenario: String,
@@ -29,19 +30,51 @@ pub struct RunInfo {
     pub replan_every: usize,
     /// Hp, Hc, Hi.
     pub horizon: [usize; 3],
-    /// Wall-clock time of all runs (s).
+    /// Wall-clock time of all runs (s; of a merged campaign, the sum over its parts).
     pub wall_time_s: f64,
+    /// The campaign's id (`crate::campaign::Identity`): every part of it carries the same.
+    pub campaign: String,
+    /// The campaign's trials.
+    pub campaign_trials: usize,
+    /// Trial ranges [a, b) of the campaign that no part held (a merge of an incomplete set).
+    pub missing_trials: Vec<(usize, usize)>,
 }
 
-/// The summary of every controller that ran.
-pub fn summaries(runs: &[RunResult]) -> BTreeMap<&'static str, ControllerSummary> {
+/// The tally of every controller that ran, by name.
+pub fn tallies(runs: &[RunResult]) -> BTreeMap<String, Tally> {
     [Controller::Family, Controller::Robust, Controller::Nominal]
         .into_iter()
         .filter_map(|c| {
-            let of: Vec<&RunResult> = runs.iter().filter(|r| r.controller == c).collect();
-            (!of.is_empty()).then(|| (c.name(), ControllerSummary::of(&of)))
+            let mut of = runs.iter().filter(|r| r.controller == c).peekable();
+            of.peek()
+                .is_some()
+                .then(|| (c.name().to_string(), Tally::of(of)))
         })
         .collect()
+}
+
+/// The summary of every controller that ran.
+pub fn summaries(runs: &[RunResult]) -> BTreeMap<String, ControllerSummary> {
+    tallies(runs)
+        .iter()
+        .map(|(name, t)| (name.clone(), ControllerSummary::from_tally(t)))
+        .collect()
+}
+
+/// `summary.json`: the run's header, then each controller's summary.
+pub fn summary_json(info: &RunInfo, tallies: &BTreeMap<String, Tally>) -> Result<String, String> {
+    let mut summary = serde_json::Map::new();
+    summary.insert(
+        "run".into(),
+        serde_json::to_value(info).map_err(|e| e.to_string())?,
+    );
+    for (name, t) in tallies {
+        summary.insert(
+            name.clone(),
+            serde_json::to_value(ControllerSummary::from_tally(t)).map_err(|e| e.to_string())?,
+        );
+    }
+    Ok(serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())? + "\n")
 }
 
 fn fmt_clearance(d: f64) -> String {
@@ -52,14 +85,23 @@ fn fmt_clearance(d: f64) -> String {
     }
 }
 
-/// `trials.csv`: one row per trial and controller.
-pub fn trials_csv(runs: &[RunResult]) -> String {
-    let mut s = String::from(
-        "trial,controller,collision,collision_cop,road_departure,min_clearance_m,min_clearance_cop_m,max_abs_e_y_m,tube_containment,\
+/// The header line of `trials.csv`.
+pub const TRIALS_CSV_HEADER: &str = "trial,controller,collision,collision_cop,road_departure,min_clearance_m,min_clearance_cop_m,max_abs_e_y_m,tube_containment,\
          guaranteed_steps,guaranteed_contained,positive_slack_steps,reanchors,clipped_steps,\
          solve_median_ms,solve_max_ms,fallbacks,aborted,switches,no_member_steps,max_speed_error_m_s,\
-         maneuver,w_outside_steps,soundness_failures\n",
-    );
+         maneuver,w_outside_steps,soundness_failures\n";
+
+/// The columns of `trials.csv` that measure the machine, not the trial.
+pub const TRIALS_CSV_TIMING_COLUMNS: [&str; 2] = ["solve_median_ms", "solve_max_ms"];
+
+/// `trials.csv`: one row per trial and controller.
+pub fn trials_csv(runs: &[RunResult]) -> String {
+    String::from(TRIALS_CSV_HEADER) + &trials_csv_rows(runs)
+}
+
+/// The rows of `trials.csv`, without the header.
+pub fn trials_csv_rows(runs: &[RunResult]) -> String {
+    let mut s = String::new();
     for r in runs {
         let monitor = r.monitor.as_ref();
         let t = super::monte_carlo::TimeStats::of(&r.solve_ms);
@@ -164,19 +206,10 @@ pub fn write_outputs(
 ) -> Result<Vec<PathBuf>, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let mut files: Vec<(PathBuf, String)> = Vec::new();
-    let mut summary = serde_json::Map::new();
-    summary.insert(
-        "run".into(),
-        serde_json::to_value(info).map_err(|e| e.to_string())?,
-    );
-    for (name, s) in summaries(runs) {
-        summary.insert(
-            name.into(),
-            serde_json::to_value(s).map_err(|e| e.to_string())?,
-        );
-    }
-    let json = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
-    files.push((dir.join("summary.json"), json + "\n"));
+    files.push((
+        dir.join("summary.json"),
+        summary_json(info, &tallies(runs))?,
+    ));
     files.push((dir.join("trials.csv"), trials_csv(runs)));
     let first: Vec<&RunResult> = runs.iter().filter(|r| r.trace.is_some()).collect();
     files.push((dir.join("trace.csv"), trace_csv(ctx, &first)));

@@ -3,6 +3,7 @@
 //! files in `examples/scenarios/` say in comments which choices the paper left open.
 
 use super::maneuver::{Maneuvers, TrialSetup};
+use super::randomise::Randomise;
 use super::road::Road;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -71,6 +72,10 @@ pub struct Scenario {
     /// fixed `obstacles`, `initial` and `speed_profile`.
     #[serde(default)]
     pub maneuvers: Option<Maneuvers>,
+    /// Draw each trial's obstacles, start, speed, friction and disturbance scale
+    /// ([`super::randomise`]): a validation campaign over the scenario space.
+    #[serde(default)]
+    pub randomise: Option<Randomise>,
 }
 
 /// Where a scenario's tube family comes from.
@@ -377,12 +382,28 @@ impl Scenario {
     pub fn trial_setup(&self, i: usize) -> TrialSetup {
         match &self.maneuvers {
             Some(m) => m.trial(self.seed, i),
-            None => TrialSetup {
-                kind: None,
-                obstacles: self.obstacles.clone(),
-                initial: self.initial,
-                speed_profile: self.speed_profile.clone(),
-                mu: None,
+            None => match &self.randomise {
+                None => TrialSetup {
+                    kind: None,
+                    obstacles: self.obstacles.clone(),
+                    initial: self.initial,
+                    speed_profile: self.speed_profile.clone(),
+                    mu: None,
+                    friction: None,
+                    w_scale: 1.0,
+                },
+                Some(r) => {
+                    let d = r.trial(self.seed, i, self.initial, &self.speed_profile);
+                    TrialSetup {
+                        kind: None,
+                        obstacles: d.obstacles.unwrap_or_else(|| self.obstacles.clone()),
+                        initial: d.initial,
+                        speed_profile: d.speed_profile,
+                        mu: None,
+                        friction: d.friction,
+                        w_scale: d.w_scale,
+                    }
+                }
             },
         }
     }
@@ -488,6 +509,16 @@ impl Scenario {
         }
         if let Some(m) = &self.maneuvers {
             m.validate().map_err(|e| invalid("maneuvers", e))?;
+        }
+        if let Some(r) = &self.randomise {
+            if self.maneuvers.is_some() {
+                return Err(invalid(
+                    "randomise",
+                    "give either `maneuvers` or `randomise`, not both",
+                ));
+            }
+            // the message already starts with `randomise.<key>:`
+            r.validate().map_err(ScenarioError::Parse)?;
         }
         self.mpc
             .settings()
