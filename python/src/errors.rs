@@ -55,6 +55,12 @@ create_exception!(
 );
 create_exception!(
     tubesynth,
+    CampaignError,
+    Error,
+    "A scenario that cannot be simulated, or campaign parts that cannot be merged."
+);
+create_exception!(
+    tubesynth,
     InputError,
     Error,
     "A wrong-sized or non-finite argument."

@@ -8,10 +8,11 @@
 //! Python sequences and numpy arrays come in (converted to f64 and checked for length and
 //! finiteness); numpy float64 arrays go out, row-major. Errors are the exception classes of
 //! [`errors`], each carrying the CLI's one-line message. Long calls (`synth`, `verify`, `tune`,
-//! `family`, `load_family`, an `Mpc` or `Scheduler` step, the exact Z test) release the GIL; a
+//! `family`, `load_family`, `simulate`, `merge`, an `Mpc` or `Scheduler` step, the exact Z test) release the GIL; a
 //! `Monitor` observation, a few microseconds, keeps it ([`monitor`]).
 
 mod arrays;
+mod campaign;
 mod errors;
 mod family;
 mod monitor;
@@ -39,6 +40,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MonitorError", py.get_type::<errors::MonitorError>())?;
     m.add("PolytopeError", py.get_type::<errors::PolytopeError>())?;
     m.add("InputError", py.get_type::<errors::InputError>())?;
+    m.add("CampaignError", py.get_type::<errors::CampaignError>())?;
     m.add_class::<set::PyTubeSet>()?;
     m.add_class::<set::PyCertificate>()?;
     m.add_class::<mpc::PyMpc>()?;
@@ -55,6 +57,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tune::tune, m)?)?;
     m.add_function(wrap_pyfunction!(family::family, m)?)?;
     m.add_function(wrap_pyfunction!(family::load_family, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign::merge, m)?)?;
     m.add_function(wrap_pyfunction!(polytope::polytope_convert, m)?)?;
     m.add_function(wrap_pyfunction!(polytope::polytope_minkowski, m)?)?;
     m.add_function(wrap_pyfunction!(polytope::polytope_pontryagin, m)?)?;

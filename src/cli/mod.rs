@@ -8,12 +8,12 @@ mod error;
 mod export;
 mod family;
 mod identify;
-mod merge;
+pub mod merge;
 mod model;
 mod mrpi;
 mod plot;
 mod poly;
-mod simulate;
+pub mod simulate;
 mod synth;
 mod tune;
 

@@ -25,7 +25,14 @@ const HIGHEST: u64 = 1_000_000_000_000;
 pub struct Quantised {
     /// Units per value (1000 for ms recorded in µs).
     pub per_unit: f64,
-    h: Histogram<u64>,
+    /// Allocated at the first value: an HdrHistogram of this range holds some 30 000 counters,
+    /// too many to make and add for every run tallied.
+    h: Option<Histogram<u64>>,
+}
+
+fn empty_histogram() -> Histogram<u64> {
+    Histogram::new_with_bounds(1, HIGHEST, SIGNIFICANT_DIGITS)
+        .expect("the bounds are valid constants")
 }
 
 impl PartialEq for Quantised {
@@ -37,44 +44,45 @@ impl PartialEq for Quantised {
 impl Quantised {
     /// Empty, recording `value · per_unit` rounded to an integer.
     pub fn new(per_unit: f64) -> Self {
-        Self {
-            per_unit,
-            h: Histogram::new_with_bounds(1, HIGHEST, SIGNIFICANT_DIGITS)
-                .expect("the bounds are valid constants"),
-        }
+        Self { per_unit, h: None }
     }
 
     /// Record one value (non-finite values are skipped, negative ones recorded as 0).
     pub fn record(&mut self, value: f64) {
         if value.is_finite() {
             self.h
+                .get_or_insert_with(empty_histogram)
                 .saturating_record((value * self.per_unit).round().max(0.0) as u64);
         }
     }
 
     /// Add every count of `other`.
     pub fn merge(&mut self, other: &Self) {
-        self.h
-            .add(&other.h)
-            .expect("histograms of one kind share their bounds");
+        if let Some(o) = &other.h {
+            self.h
+                .get_or_insert_with(empty_histogram)
+                .add(o)
+                .expect("histograms of one kind share their bounds");
+        }
     }
 
     /// Values recorded.
     pub fn len(&self) -> u64 {
-        self.h.len()
+        self.h.as_ref().map_or(0, |h| h.len())
     }
 
     /// Nothing recorded.
     pub fn is_empty(&self) -> bool {
-        self.h.is_empty()
+        self.len() == 0
     }
 
     /// The non-empty buckets as (highest value in the bucket, count), increasing.
     pub fn buckets(&self) -> Vec<(u64, u64)> {
-        self.h
-            .iter_recorded()
-            .map(|v| (v.value_iterated_to(), v.count_at_value()))
-            .collect()
+        self.h.as_ref().map_or_else(Vec::new, |h| {
+            h.iter_recorded()
+                .map(|v| (v.value_iterated_to(), v.count_at_value()))
+                .collect()
+        })
     }
 
     /// The k-th smallest value (1-based), as the bucket's highest (`upper`) or lowest value.
@@ -83,10 +91,9 @@ impl Quantised {
         for (value, count) in self.buckets() {
             seen += count;
             if seen >= k {
-                let v = if upper {
-                    value
-                } else {
-                    self.h.lowest_equivalent(value)
+                let v = match (&self.h, upper) {
+                    (Some(h), false) => h.lowest_equivalent(value),
+                    _ => value,
                 };
                 return Some(v as f64 / self.per_unit);
             }
@@ -102,10 +109,9 @@ impl Quantised {
 
     /// The largest value, to its bucket's highest value (0 when empty).
     pub fn max(&self) -> f64 {
-        if self.is_empty() {
-            0.0
-        } else {
-            self.h.max() as f64 / self.per_unit
+        match &self.h {
+            Some(h) if !h.is_empty() => h.max() as f64 / self.per_unit,
+            _ => 0.0,
         }
     }
 }
@@ -131,9 +137,11 @@ impl<'de> Deserialize<'de> for Quantised {
         }
         let mut q = Self::new(per_unit);
         for (value, count) in buckets {
-            q.h.record_n(value, count).map_err(|e| {
-                serde::de::Error::custom(format!("histogram bucket {value}: {e:?}"))
-            })?;
+            q.h.get_or_insert_with(empty_histogram)
+                .record_n(value, count)
+                .map_err(|e| {
+                    serde::de::Error::custom(format!("histogram bucket {value}: {e:?}"))
+                })?;
         }
         Ok(q)
     }

@@ -14,7 +14,53 @@
 //! per trial (a trial counts if e ∈ Z at every step) and the step fraction carries no interval.
 
 use serde::Serialize;
-use statrs::distribution::{Beta, ContinuousCDF};
+use statrs::function::beta::beta_reg;
+
+/// Relative widening of a bisected bound, outward: it covers the error of the regularised
+/// incomplete beta itself (measured 5·10⁻¹⁰ relative in the tail at k = 5, n = 300 000, against
+/// a binomial sum in log space), so that the reported bound errs on the safe side only.
+pub const BOUND_MARGIN: f64 = 1e-6;
+
+/// Bisection steps on the defining equation: 2⁻⁹⁶ of [0, 1], below any f64 spacing near the
+/// bounds a campaign can reach.
+const BISECTIONS: usize = 96;
+
+/// The smallest p with I_p(a, b) ≥ c, to the last bisection step, rounded up (I is increasing
+/// in p): the side on which a bound stays conservative. statrs's own inverse (Halley steps)
+/// was measured 5·10⁻⁷ off in probability at k = 5, n = 300 000, on the optimistic side, so
+/// the quantile is bisected on the regularised incomplete beta itself.
+fn beta_quantile_up(a: f64, b: f64, c: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    for _ in 0..BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if beta_reg(a, b, mid) >= c {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hi
+}
+
+/// The largest p with I_p(a, b) ≤ c, rounded down.
+fn beta_quantile_down(a: f64, b: f64, c: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    for _ in 0..BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if beta_reg(a, b, mid) > c {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    lo
+}
 
 /// The one-sided upper confidence bound on the rate, k events in n trials (n ≥ 1, k ≤ n).
 pub fn upper_bound(k: u64, n: u64, confidence: f64) -> f64 {
@@ -24,9 +70,7 @@ pub fn upper_bound(k: u64, n: u64, confidence: f64) -> f64 {
     if k == 0 {
         return 1.0 - (1.0 - confidence).powf(1.0 / n as f64);
     }
-    Beta::new((k + 1) as f64, (n - k) as f64)
-        .expect("shapes are positive")
-        .inverse_cdf(confidence)
+    (beta_quantile_up((k + 1) as f64, (n - k) as f64, confidence) * (1.0 + BOUND_MARGIN)).min(1.0)
 }
 
 /// The one-sided lower confidence bound on the rate.
@@ -37,9 +81,7 @@ pub fn lower_bound(k: u64, n: u64, confidence: f64) -> f64 {
     if k >= n {
         return (1.0 - confidence).powf(1.0 / n as f64);
     }
-    Beta::new(k as f64, (n - k + 1) as f64)
-        .expect("shapes are positive")
-        .inverse_cdf(1.0 - confidence)
+    beta_quantile_down(k as f64, (n - k + 1) as f64, 1.0 - confidence) * (1.0 - BOUND_MARGIN)
 }
 
 /// The rate of an event we want rare (collisions, road departures).
@@ -122,9 +164,9 @@ mod tests {
         // k = n: the lower bound is (1 − c)^{1/n}
         assert!((lower_bound(10, 10, 0.975) - 0.025f64.powf(0.1)).abs() < 1e-15);
         // k = 1, n = 2, upper: 1 − p² = 0.05 → p = √0.95 (P(X ≤ 1) = 1 − p²)
-        assert!((upper_bound(1, 2, 0.95) - 0.95f64.sqrt()).abs() < 1e-9);
+        assert!((upper_bound(1, 2, 0.95) - 0.95f64.sqrt()).abs() < 2e-6);
         // k = 1, n = 2, lower: 1 − (1 − p)² = 0.05
-        assert!((lower_bound(1, 2, 0.95) - (1.0 - 0.95f64.sqrt())).abs() < 1e-9);
+        assert!((lower_bound(1, 2, 0.95) - (1.0 - 0.95f64.sqrt())).abs() < 2e-6);
     }
 
     #[test]
@@ -134,17 +176,21 @@ mod tests {
                 let u = upper_bound(k, n, c);
                 let tail = binomial_cdf(k, n, u);
                 assert!(
-                    (tail - (1.0 - c)).abs() < 1e-9,
+                    (tail - (1.0 - c)).abs() < 1e-4 * (1.0 - c),
                     "upper {k}/{n} at {c}: P(X ≤ k) = {tail}"
                 );
+                // conservative: at the bound, k or fewer events are no more likely than 1 − c
+                assert!(tail <= 1.0 - c, "upper {k}/{n} at {c}: {tail}");
                 let l = lower_bound(k, n, c);
                 // P(X ≥ k) = 1 − c at the lower bound
                 let tail = 1.0 - binomial_cdf(k - 1, n, l);
+                assert!(tail <= 1.0 - c, "lower {k}/{n} at {c}: {tail}");
                 assert!(
-                    (tail - (1.0 - c)).abs() < 1e-9,
+                    (tail - (1.0 - c)).abs() < 1e-4 * (1.0 - c),
                     "lower {k}/{n} at {c}: P(X ≥ k) = {tail}"
                 );
-                assert!(l < k as f64 / n as f64 && k as f64 / n as f64 < u);
+                let p = k as f64 / n as f64;
+                assert!(l < p && p < u);
             }
         }
         let p = Proportion::of(98, 100).unwrap();

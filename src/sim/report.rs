@@ -85,6 +85,9 @@ fn fmt_clearance(d: f64) -> String {
     }
 }
 
+/// `bundle.svg` draws the paths of the first this many trials.
+pub const BUNDLE_TRIALS: usize = 200;
+
 /// The header line of `trials.csv`.
 pub const TRIALS_CSV_HEADER: &str = "trial,controller,collision,collision_cop,road_departure,min_clearance_m,min_clearance_cop_m,max_abs_e_y_m,tube_containment,\
          guaranteed_steps,guaranteed_contained,positive_slack_steps,reanchors,clipped_steps,\
@@ -230,7 +233,9 @@ pub fn write_outputs(
     if let Some(f) = figures::inputs(ctx, &first) {
         figs.push(("inputs.svg", f));
     }
-    figs.push(("bundle.svg", figures::bundle(ctx, runs)));
+    // a campaign's ten thousand paths would make a figure no viewer opens
+    let bundled = runs.partition_point(|r| r.trial < BUNDLE_TRIALS);
+    figs.push(("bundle.svg", figures::bundle(ctx, &runs[..bundled])));
     for (name, fig) in figs {
         let svg = render_svg(&fig).map_err(|e| format!("{name}: {e}"))?;
         files.push((dir.join(name), svg));

@@ -185,11 +185,12 @@ impl Tally {
             one.max_gauge = m.max_gauge;
             one.reason_counts = m.reason_counts;
         }
-        for &ms in &r.solve_ms {
-            one.solve_time_ms.record(ms);
-        }
-        one.min_clearance_m.record(r.min_clearance);
         self.merge(&one);
+        // into the tally's own histograms: `one`'s stay unallocated
+        for &ms in &r.solve_ms {
+            self.solve_time_ms.record(ms);
+        }
+        self.min_clearance_m.record(r.min_clearance);
     }
 
     /// Add `other`'s trials.

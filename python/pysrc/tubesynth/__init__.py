@@ -14,15 +14,18 @@ The names are the Rust crates' (docs/python.md)::
     v.guaranteed, v.gauge, v.status.reason, monitor.stats()
     fam = tubesynth.load_family(tubesynth.family(speeds=[12.5, 15.0], mu=[0.5], out_dir="fam"))
     sched = tubesynth.Scheduler(fam, hp=16, hc=16)       # one Mpc and one Monitor per member
+    part = tubesynth.simulate("campaign_7_1.ron", shard="3/8", out="parts")  # a campaign's shard
+    tubesynth.merge(["parts"], out="merged")["robust"]["collision_rate"]["upper_95"]
 
 Every error is a ``tubesynth.Error`` (subclasses per module: ``SchemaError``,
 ``CertificateError``, ``SynthesisError``, ``TuneError``, ``MpcError``, ``MonitorError``,
-``PolytopeError``, ``InputError``) whose message is the one line the CLI prints.
+``PolytopeError``, ``InputError``, ``CampaignError``) whose message is the one line the CLI prints.
 """
 
 from . import polytope
 from ._native import (
     Certificate,
+    CampaignError,
     CertificateError,
     Error,
     InputError,
@@ -45,12 +48,15 @@ from ._native import (
     family,
     load_family,
     load_set,
+    merge,
+    simulate,
     synth,
     tune,
     verify,
 )
 
 __all__ = [
+    "CampaignError",
     "Certificate",
     "CertificateError",
     "Error",
@@ -74,7 +80,9 @@ __all__ = [
     "family",
     "load_family",
     "load_set",
+    "merge",
     "polytope",
+    "simulate",
     "synth",
     "tune",
     "verify",
