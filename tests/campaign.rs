@@ -84,6 +84,22 @@ fn deterministic_trials(dir: &Path) -> String {
         .join("\n")
 }
 
+/// The campaign in one process, into `dir/whole`.
+fn run_whole(dir: &Path) {
+    let sc = scenario();
+    run(
+        dir,
+        &[
+            "simulate",
+            sc.to_str().unwrap(),
+            "--trials",
+            TRIALS,
+            "-o",
+            "whole",
+        ],
+    );
+}
+
 fn shards(dir: &Path, n: usize, parts: &Path) {
     let sc = scenario();
     let parts = parts.to_str().unwrap();
@@ -108,18 +124,7 @@ fn shards(dir: &Path, n: usize, parts: &Path) {
 #[test]
 fn sharded_and_merged_equals_one_process() {
     let dir = temp_dir("campaign-eq");
-    let sc = scenario();
-    run(
-        &dir,
-        &[
-            "simulate",
-            sc.to_str().unwrap(),
-            "--trials",
-            TRIALS,
-            "-o",
-            "whole",
-        ],
-    );
+    run_whole(&dir);
     let whole = dir.join("whole");
     let summary = deterministic_summary(&whole);
     // the campaign statistics are there, and consistent with the counts
@@ -318,17 +323,7 @@ fn slurm_array_job_merges_to_the_single_process_run() {
         &dir,
         &["merge", "parts", "-o", "merged", "--require-complete"],
     );
-    run(
-        &dir,
-        &[
-            "simulate",
-            sc.to_str().unwrap(),
-            "--trials",
-            TRIALS,
-            "-o",
-            "whole",
-        ],
-    );
+    run_whole(&dir);
     assert_eq!(
         deterministic_summary_text(&dir.join("merged")),
         deterministic_summary_text(&dir.join("whole"))

@@ -25,41 +25,30 @@ pub const BOUND_MARGIN: f64 = 1e-6;
 /// bounds a campaign can reach.
 const BISECTIONS: usize = 96;
 
-/// The smallest p with I_p(a, b) ≥ c, to the last bisection step, rounded up (I is increasing
-/// in p): the side on which a bound stays conservative. statrs's own inverse (Halley steps)
-/// was measured 5·10⁻⁷ off in probability at k = 5, n = 300 000, on the optimistic side, so
-/// the quantile is bisected on the regularised incomplete beta itself.
-fn beta_quantile_up(a: f64, b: f64, c: f64) -> f64 {
+/// The quantile of I_p(a, b) = c to the last bisection step (I is increasing in p): `up`
+/// gives the bracket's upper end, the smallest p found with I_p ≥ c, and otherwise its lower
+/// end, the largest with I_p ≤ c — the side on which each bound stays conservative. statrs's
+/// own inverse (Halley steps) was measured 5·10⁻⁷ off in probability at k = 5, n = 300 000, on
+/// the optimistic side, so the quantile is bisected on the regularised incomplete beta itself.
+fn beta_quantile(a: f64, b: f64, c: f64, up: bool) -> f64 {
     let (mut lo, mut hi) = (0.0f64, 1.0f64);
     for _ in 0..BISECTIONS {
         let mid = 0.5 * (lo + hi);
         if mid <= lo || mid >= hi {
             break;
         }
-        if beta_reg(a, b, mid) >= c {
+        let i = beta_reg(a, b, mid);
+        if i > c || (up && i == c) {
             hi = mid;
         } else {
             lo = mid;
         }
     }
-    hi
-}
-
-/// The largest p with I_p(a, b) ≤ c, rounded down.
-fn beta_quantile_down(a: f64, b: f64, c: f64) -> f64 {
-    let (mut lo, mut hi) = (0.0f64, 1.0f64);
-    for _ in 0..BISECTIONS {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        if beta_reg(a, b, mid) > c {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
+    if up {
+        hi
+    } else {
+        lo
     }
-    lo
 }
 
 /// The one-sided upper confidence bound on the rate, k events in n trials (n ≥ 1, k ≤ n).
@@ -70,7 +59,8 @@ pub fn upper_bound(k: u64, n: u64, confidence: f64) -> f64 {
     if k == 0 {
         return 1.0 - (1.0 - confidence).powf(1.0 / n as f64);
     }
-    (beta_quantile_up((k + 1) as f64, (n - k) as f64, confidence) * (1.0 + BOUND_MARGIN)).min(1.0)
+    (beta_quantile((k + 1) as f64, (n - k) as f64, confidence, true) * (1.0 + BOUND_MARGIN))
+        .min(1.0)
 }
 
 /// The one-sided lower confidence bound on the rate.
@@ -81,7 +71,7 @@ pub fn lower_bound(k: u64, n: u64, confidence: f64) -> f64 {
     if k >= n {
         return (1.0 - confidence).powf(1.0 / n as f64);
     }
-    beta_quantile_down(k as f64, (n - k + 1) as f64, 1.0 - confidence) * (1.0 - BOUND_MARGIN)
+    beta_quantile(k as f64, (n - k + 1) as f64, 1.0 - confidence, false) * (1.0 - BOUND_MARGIN)
 }
 
 /// The rate of an event we want rare (collisions, road departures).
