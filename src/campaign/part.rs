@@ -2,9 +2,9 @@
 //!
 //! It holds the campaign's [`Identity`], the trial range, the run's header, one
 //! [`Tally`] per controller and the shard's rows of `trials.csv`: everything the merge needs,
-//! and nothing per step. Its size is about 200 bytes per trial and controller (the `trials.csv`
-//! row) plus a few kilobytes for the tallies' histograms; `docs/campaigns.md` gives measured
-//! sizes.
+//! and nothing per step. Its size is dominated by the `trials.csv` rows (about 150 bytes per trial
+//! and controller, measured) plus a few kilobytes for the tallies' histograms;
+//! `docs/campaigns.md` gives measured sizes.
 
 use super::{CampaignError, Identity, TrialRange};
 use crate::io::write_atomic;
