@@ -4,7 +4,7 @@
 mod common;
 use common::*;
 use nalgebra::{DMatrix, DVector};
-use tubesynth::polytope::{HRep, Polytope, PolytopeError};
+use tubesynth::polytope::{HRep, Polytope, PolytopeError, Zonotope, ZonotopeLimits};
 
 fn counts(p: &Polytope) -> (usize, usize) {
     let c = p.canonical().unwrap();
@@ -496,5 +496,38 @@ fn quickhull_loses_no_point_of_the_4d_lifted_preset_vertices() {
     assert_eq!(
         p.vertices().unwrap().ncols(),
         v["qhull_vertices"].as_u64().unwrap() as usize
+    );
+}
+
+/// A polygon whose edges turn by tiny angles: the paper car's 2-D longitudinal tube, 296
+/// generators, near-parallel edges (`tools/gen_regress_polygon.py`, areas by Qhull and by the
+/// zonotope formula). The first volume code skipped an edge whenever a neighbouring vertex lay
+/// within its incidence tolerance of the edge's line and came out 12 % low here.
+#[test]
+fn the_volume_of_a_polygon_with_near_parallel_edges_agrees_with_qhull() {
+    let text =
+        std::fs::read_to_string("tests/fixtures/regress/polygon_near_parallel_edges.json").unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let rows: Vec<Vec<f64>> = serde_json::from_value(v["generators"].clone()).unwrap();
+    let g = DMatrix::from_fn(2, rows[0].len(), |i, j| rows[i][j]);
+    let qhull = v["qhull_area"].as_f64().unwrap();
+    assert!((v["det_sum_area"].as_f64().unwrap() - qhull).abs() <= 1e-12 * qhull);
+    let z = Zonotope::new(DVector::zeros(2), g).unwrap();
+    let det_sum = z.volume(1_000_000).unwrap();
+    assert!(
+        (det_sum - qhull).abs() <= 1e-9 * qhull,
+        "{det_sum} vs {qhull}"
+    );
+    let exact = z.to_polytope(&ZonotopeLimits::default()).unwrap();
+    let from_h = exact.volume().unwrap();
+    assert!(
+        (from_h - qhull).abs() <= 1e-9 * qhull,
+        "{from_h} vs {qhull}"
+    );
+    let hull = Polytope::from_points(z.projection_polygon(0, 1).unwrap()).unwrap();
+    let from_v = hull.volume().unwrap();
+    assert!(
+        (from_v - qhull).abs() <= 1e-9 * qhull,
+        "{from_v} vs {qhull}"
     );
 }

@@ -15,6 +15,8 @@
 //! * [`preset`] — Pre(Ω) as the projection of a lifted polytope in (x, u).
 //! * [`control`] — the pre-set iteration; it stops on equality within a stated tolerance, or
 //!   returns the outer iterate labelled *not invariant* with a certified inner set.
+//! * [`recovery`] — for the vehicle: the maximal RPI set of the tube's error dynamics in
+//!   the constraints the tightening spends, against Z.
 //! * [`certificate`] — the invariance inclusion of every set marked invariant, by support
 //!   functions on vertices, charged for the vertices' accuracy; the smallest slack is kept.
 //!
@@ -30,6 +32,7 @@ pub(crate) mod maximal;
 pub mod outcome;
 mod preset;
 pub mod problem;
+pub mod recovery;
 pub mod rows;
 
 pub use certificate::{
@@ -40,6 +43,7 @@ pub use error::InvariantError;
 pub use maximal::TERMINATION_TOL;
 pub use outcome::{InnerSet, InvariantOutcome, InvariantSettings, Progress, Verdict};
 pub use problem::{Kind, Problem};
+pub use recovery::{recovery_sets, RecoveryBlock, VOLUME_BUDGET};
 
 use crate::polytope::{HRep, Polytope};
 use maximal::{maximal, MaximalEnd};

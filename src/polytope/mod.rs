@@ -53,6 +53,7 @@ pub mod zonotope;
 pub mod zonotope_convert;
 pub mod zonotope_detect;
 pub mod zonotope_reduce;
+pub mod zonotope_volume;
 
 pub use chebyshev::ChebyshevBall;
 pub use error::{PolytopeError, Result};
@@ -63,3 +64,4 @@ pub use zonotope::Zonotope;
 pub use zonotope_convert::ZonotopeLimits;
 pub use zonotope_detect::DETECT_TOL;
 pub use zonotope_reduce::Reduced;
+pub use zonotope_volume::VolumeBracket;
