@@ -531,3 +531,24 @@ fn the_volume_of_a_polygon_with_near_parallel_edges_agrees_with_qhull() {
         "{from_v} vs {qhull}"
     );
 }
+
+/// A 3-D hull of 37 points with near-duplicates: the default quickhull lost a point 3.6e-3
+/// outside a facet (found by `simplify`); Qhull's vertex count is recorded.
+#[test]
+fn quickhull_loses_no_point_of_near_duplicate_3d_points() {
+    let text = std::fs::read_to_string("tests/fixtures/regress/hull_lost_point_3d.json").unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let pts: Vec<Vec<f64>> = serde_json::from_value(v["points"].clone()).unwrap();
+    let p = Polytope::from_rows(3, &pts).unwrap();
+    let h = p.hrep().unwrap();
+    for x in &pts {
+        // within quickhull's recovery threshold (1e4 tolerances, 1e-7 relative): nearer points
+        // are the visibility test's rounding
+        let viol = h.violation(&DVector::from_column_slice(x));
+        assert!(viol <= 1e-7, "a point is {viol:.3e} outside the hull");
+    }
+    let qhull = v["qhull_vertices"].as_u64().unwrap() as usize;
+    let ours = p.vertices().unwrap().ncols();
+    // near-duplicates (1e-10 apart) may count once or twice
+    assert!(ours.abs_diff(qhull) <= 5, "{ours} vs Qhull's {qhull}");
+}

@@ -128,6 +128,12 @@ const RECOVERY_FACTOR: f64 = 1e4;
 /// hulls check the dropped orphans only.
 const FULL_CHECK_BUDGET: usize = 20_000_000;
 
+/// Below this many point–facet distances every point is checked whatever the [`Check`]: a
+/// fraction of a millisecond. A 3-D hull of 37 points with near-duplicates (LP maximisers at a
+/// rounded polytope's vertex clusters) lost a point 3.6e-3 outside a facet by a path the
+/// dropped-orphan check does not see (`tests/fixtures/regress/hull_lost_point_3d.json`).
+const CHEAP_FULL_CHECK: usize = 200_000;
+
 /// Which points the recovery pass checks against the finished hull.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Check {
@@ -343,13 +349,15 @@ pub fn quickhull(
         // a dropped point still outside some facet of the finished hull was lost: hand it to the
         // facet it is farthest outside of, and go on
         let alive_count = w.alive.iter().filter(|&&a| a).count();
-        let candidates: Vec<u32> =
-            if check == Check::AllPoints && k.saturating_mul(alive_count) <= FULL_CHECK_BUDGET {
-                dropped.clear();
-                (0..k as u32).collect()
-            } else {
-                std::mem::take(&mut dropped)
-            };
+        let candidates: Vec<u32> = if (check == Check::AllPoints
+            && k.saturating_mul(alive_count) <= FULL_CHECK_BUDGET)
+            || k.saturating_mul(alive_count) <= CHEAP_FULL_CHECK
+        {
+            dropped.clear();
+            (0..k as u32).collect()
+        } else {
+            std::mem::take(&mut dropped)
+        };
         for q in candidates {
             let q = q as usize;
             let mut best = (RECOVERY_FACTOR * tol, usize::MAX);

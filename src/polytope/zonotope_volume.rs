@@ -53,7 +53,11 @@ fn cofactor(cols: &[&[f64]], n: usize) -> Vec<f64> {
             }
         }
         // expansion of det[cols, x] along its last column: x_r at row r, column n − 1
-        let sign = if (r + n - 1).is_multiple_of(2) { 1.0 } else { -1.0 };
+        let sign = if (r + n - 1).is_multiple_of(2) {
+            1.0
+        } else {
+            -1.0
+        };
         *cr = sign * minor.determinant();
     }
     c
