@@ -61,7 +61,7 @@ pub struct RecoveryBlock {
     pub z_volume: VolumeBracket,
     /// Volume of Z_b's box hull.
     pub box_volume: f64,
-    /// Box-hull half-widths of O_b and of Z_b, per state of the block.
+    /// Box-hull half-widths of O_b, per state of the block.
     pub radii: DVector<f64>,
     /// Box-hull half-widths of Z_b.
     pub z_radii: DVector<f64>,
@@ -79,10 +79,6 @@ impl RecoveryBlock {
 
 fn restrict(a: &DVector<f64>, states: &[usize]) -> DVector<f64> {
     DVector::from_fn(states.len(), |i, _| a[states[i]])
-}
-
-fn zonotope_support(z: &Zonotope, d: &DVector<f64>) -> f64 {
-    z.generators().tr_mul(d).abs().sum() + z.center().dot(d)
 }
 
 /// The six-state directions whose tube support the tightening spends: the rows of Ξ (the
@@ -129,7 +125,7 @@ fn block_constraints(
             continue;
         }
         let db = db / norm;
-        let h = zonotope_support(z, &db) * (1.0 + CERT_MARGIN);
+        let h = z.support(&db)?.0 * (1.0 + CERT_MARGIN);
         rows.push((db, h));
     }
     let a = DMatrix::from_fn(rows.len(), nb, |i, j| rows[i].0[j]);
@@ -179,8 +175,9 @@ pub fn recovery_sets(
                 )
             })?;
         let h = set.hrep()?;
+        let z_support = block.z.support_rows(&h.a)?;
         let z_inclusion_slack = (0..h.n_ineq())
-            .map(|i| h.b[i] - zonotope_support(&block.z, &h.a.row(i).transpose()))
+            .map(|i| h.b[i] - z_support[i])
             .fold(f64::INFINITY, f64::min);
         let (lo, hi) = set.box_hull()?;
         let z_radii = block.z.interval_radius();

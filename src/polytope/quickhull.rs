@@ -128,8 +128,8 @@ const RECOVERY_FACTOR: f64 = 1e4;
 /// hulls check the dropped orphans only.
 const FULL_CHECK_BUDGET: usize = 20_000_000;
 
-/// Below this many point–facet distances every point is checked whatever the [`Check`]: a
-/// fraction of a millisecond. A 3-D hull of 37 points with near-duplicates (LP maximisers at a
+/// Below this many point–facet distances every point is checked whatever the [`Check`] (a
+/// budget, not a measured time). A 3-D hull of 37 points with near-duplicates (LP maximisers at a
 /// rounded polytope's vertex clusters) lost a point 3.6e-3 outside a facet by a path the
 /// dropped-orphan check does not see (`tests/fixtures/regress/hull_lost_point_3d.json`).
 const CHEAP_FULL_CHECK: usize = 200_000;

@@ -17,6 +17,7 @@ use super::hull::lift_rows;
 use super::polytope::Polytope;
 use super::venum::canonical_from_h;
 use super::zonotope::Zonotope;
+use super::zonotope_volume::binomial;
 use nalgebra::{DMatrix, DVector};
 
 /// Size limits of exact zonotope conversion.
@@ -34,21 +35,6 @@ impl Default for ZonotopeLimits {
     }
 }
 
-fn binomial(m: usize, k: usize) -> usize {
-    let mut r: u128 = 1;
-    for i in 0..k.min(m.saturating_sub(k)) {
-        r = r * (m - i) as u128 / (i + 1) as u128;
-        if r > usize::MAX as u128 {
-            return usize::MAX;
-        }
-    }
-    if k > m {
-        0
-    } else {
-        r as usize
-    }
-}
-
 impl Zonotope {
     /// Exact polytope (minimal H and V), or `Err(TooLarge)` past the limit.
     pub fn to_polytope(&self, limits: &ZonotopeLimits) -> Result<Polytope> {
@@ -62,7 +48,7 @@ impl Zonotope {
         if r == 0 {
             return Polytope::point(z.center().as_slice());
         }
-        let needed = binomial(m, r - 1);
+        let needed = usize::try_from(binomial(m, r - 1)).unwrap_or(usize::MAX);
         if needed > limits.max_facets {
             return Err(PolytopeError::TooLarge {
                 what: format!("exact H-form of a {n}-D zonotope with {m} generators"),

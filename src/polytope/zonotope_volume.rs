@@ -31,11 +31,20 @@ pub struct VolumeBracket {
     pub generators: usize,
 }
 
-fn binomial(m: usize, k: usize) -> u128 {
+/// C(m, k), saturating at u128::MAX.
+pub(super) fn binomial(m: usize, k: usize) -> u128 {
     if k > m {
         return 0;
     }
-    (0..k.min(m - k)).fold(1u128, |r, i| r * (m - i) as u128 / (i + 1) as u128)
+    let mut r: u128 = 1;
+    for i in 0..k.min(m - k) {
+        // after step i, r = C(m, i + 1): every division is exact
+        match r.checked_mul((m - i) as u128) {
+            Some(x) => r = x / (i + 1) as u128,
+            None => return u128::MAX,
+        }
+    }
+    r
 }
 
 /// The cofactor vector c of n − 1 columns in Rⁿ: cᵀx = det[cols, x] for every x.
