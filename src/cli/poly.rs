@@ -2,7 +2,9 @@
 
 use super::CliError;
 use crate::io::{read_set, write_set, SetFile};
-use crate::polytope::{Polytope, PolytopeError, Zonotope, ZonotopeLimits};
+use crate::polytope::{
+    simplify, Polytope, PolytopeError, SimplifySettings, Zonotope, ZonotopeLimits,
+};
 use clap::Subcommand;
 use nalgebra::DMatrix;
 use serde::Serialize;
@@ -22,6 +24,10 @@ pub enum PolyCommand {
         /// Largest number of candidate facets of an exact zonotope conversion.
         #[arg(long, default_value_t = ZonotopeLimits::default().max_facets)]
         max_facets: usize,
+        /// Instead of every exact vertex of an H-set, a small vertex set whose hull is within
+        /// TOL·scale of it (two-sided Hausdorff); prints the guaranteed distance as JSON.
+        #[arg(long, value_name = "TOL")]
+        simplify: Option<f64>,
     },
     /// Minkowski sum A ⊕ B.
     Minkowski(BinaryArgs),
@@ -119,6 +125,62 @@ fn op<T>(name: &str, r: Result<T, PolytopeError>) -> Result<T, CliError> {
     r.map_err(|source| CliError::op(name, source))
 }
 
+/// What `poly convert --simplify` prints.
+#[derive(Serialize)]
+struct SimplifyReport {
+    vertices: usize,
+    distance: f64,
+    scale: f64,
+    tol: f64,
+    met: bool,
+    rounds: usize,
+    lps: usize,
+}
+
+fn run_simplify(
+    input: &Path,
+    output: &Path,
+    tol: f64,
+    out: &mut dyn std::io::Write,
+) -> Result<(), CliError> {
+    let s = load(input)?;
+    let h = match &s {
+        SetFile::Polytope(p) => p.given_hrep().cloned(),
+        SetFile::Zonotope(_) => None,
+    }
+    .ok_or_else(|| CliError::Input {
+        path: show(input),
+        source: Box::new(PolytopeError::InvalidArgument(
+            "--simplify takes a set given by half-spaces (an `h` entry only)".into(),
+        )),
+    })?;
+    let settings = SimplifySettings {
+        tol,
+        ..SimplifySettings::default()
+    };
+    let r = simplify(&h, &settings).map_err(|source| CliError::input(show(input), source))?;
+    let p = op("simplify", Polytope::from_points(r.vertices.clone()))?;
+    save(output, &p, None)?;
+    let report = SimplifyReport {
+        vertices: r.vertices.ncols(),
+        distance: r.distance,
+        scale: r.scale,
+        tol,
+        met: r.met,
+        rounds: r.rounds,
+        lps: r.lps,
+    };
+    let line = serde_json::to_string(&report).expect("plain numbers");
+    writeln!(out, "{line}").map_err(|e| CliError::write("stdout".into(), e.into()))?;
+    if !r.met {
+        eprintln!(
+            "tubesynth: simplify did not reach {tol:e}·scale: the guaranteed distance is {:.3e}·scale",
+            r.distance / r.scale
+        );
+    }
+    Ok(())
+}
+
 /// Run one `poly` subcommand.
 pub fn run(cmd: PolyCommand, out: &mut dyn std::io::Write) -> Result<(), CliError> {
     let limits = ZonotopeLimits::default();
@@ -126,7 +188,17 @@ pub fn run(cmd: PolyCommand, out: &mut dyn std::io::Write) -> Result<(), CliErro
         PolyCommand::Convert {
             input,
             output,
+            simplify: Some(tol),
+            ..
+        } => {
+            check_output(&output)?;
+            run_simplify(&input, &output, tol, out)
+        }
+        PolyCommand::Convert {
+            input,
+            output,
             max_facets,
+            simplify: None,
         } => {
             check_output(&output)?;
             let s = load(&input)?;

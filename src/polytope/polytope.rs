@@ -118,6 +118,14 @@ impl Polytope {
         }
     }
 
+    /// The rows exactly as given, for a set built from half-spaces (no conversion).
+    pub fn given_hrep(&self) -> Option<&HRep> {
+        match &self.source {
+            Source::Halfspaces(h) => Some(h),
+            _ => None,
+        }
+    }
+
     /// Minimal H-representation.
     pub fn hrep(&self) -> Result<&HRep> {
         Ok(&self.canonical()?.h)
