@@ -145,6 +145,51 @@ fn unit_rows(h: &HRep) -> Result<(DMatrix<f64>, DVector<f64>)> {
     Ok((DMatrix::from_rows(&rows), DVector::from_vec(rhs)))
 }
 
+/// Lawson & Hanson's active-set non-negative least squares, min ‖A z − b‖ with z ≥ 0.
+pub fn nnls(a: &DMatrix<f64>, b: &DVector<f64>) -> DVector<f64> {
+    let n = a.ncols();
+    let mut z = DVector::zeros(n);
+    let mut passive = vec![false; n];
+    for _ in 0..3 * n + 3 {
+        let w = a.transpose() * (b - a * &z);
+        let Some(j) = (0..n)
+            .filter(|&j| !passive[j] && w[j] > 1e-15)
+            .max_by(|&p, &q| w[p].total_cmp(&w[q]))
+        else {
+            break;
+        };
+        passive[j] = true;
+        for _ in 0..3 * n + 3 {
+            let idx: Vec<usize> = (0..n).filter(|&j| passive[j]).collect();
+            let ap = a.select_columns(&idx);
+            let Ok(zp) = ap.svd(true, true).solve(b, 1e-15) else {
+                return z;
+            };
+            if zp.iter().all(|&v| v > 0.0) {
+                z.fill(0.0);
+                for (c, &j) in idx.iter().enumerate() {
+                    z[j] = zp[(c, 0)];
+                }
+                break;
+            }
+            let mut alpha = f64::INFINITY;
+            for (c, &j) in idx.iter().enumerate() {
+                if zp[(c, 0)] <= 0.0 {
+                    alpha = alpha.min(z[j] / (z[j] - zp[(c, 0)]));
+                }
+            }
+            for (c, &j) in idx.iter().enumerate() {
+                z[j] += alpha * (zp[(c, 0)] - z[j]);
+                if z[j] <= 1e-15 {
+                    z[j] = 0.0;
+                    passive[j] = false;
+                }
+            }
+        }
+    }
+    z
+}
+
 /// The rows, their Chebyshev centre, and the working-set LP.
 struct Rows {
     a: DMatrix<f64>,
@@ -159,6 +204,20 @@ struct Rows {
 impl Rows {
     fn dim(&self) -> usize {
         self.a.ncols()
+    }
+
+    /// A radius about 0 that holds P: the box's farthest corner once the box is known, else a
+    /// generous multiple of the scale (only residuals of order 1e-15 are charged on it).
+    fn reach(&self) -> f64 {
+        match &self.boxed {
+            Some((lo, hi)) => lo
+                .iter()
+                .zip(hi.iter())
+                .map(|(l, h)| l.abs().max(h.abs()).powi(2))
+                .sum::<f64>()
+                .sqrt(),
+            None => 1e3 * self.scale,
+        }
     }
 
     /// max dᵀx over P on a working set of rows, grown until every row holds.
@@ -203,7 +262,7 @@ impl Rows {
                 .map(|i| (res[i], i))
                 .collect();
             if viol.is_empty() {
-                return Ok((d.dot(&x), x));
+                return Ok((self.certified(d, &x, self.reach()), x));
             }
             viol.sort_by(|p, q| q.0.total_cmp(&p.0));
             for &(_, i) in viol.iter().take(4 * n) {
@@ -212,6 +271,35 @@ impl Rows {
             }
         }
         self.support_all(d)
+    }
+
+    /// A certified upper bound of h_P(d) from a near-optimal x: multipliers z ≥ 0 on the rows
+    /// active at x with Σ zᵢaᵢ = d (NNLS) give dᵀy = zᵀAy ≤ zᵀb for every y ∈ P (weak duality);
+    /// the residual of the equation is charged on a ball of radius `reach` about 0. Infinite
+    /// when no active set carries d (x was not optimal).
+    fn certified(&self, d: &DVector<f64>, x: &DVector<f64>, reach: f64) -> f64 {
+        let res = &self.a * x - &self.b;
+        for act in [1e-9, 1e-7, 1e-5] {
+            let rows: Vec<usize> = (0..res.len())
+                .filter(|&i| res[i] >= -act * self.scale)
+                .collect();
+            if rows.is_empty() {
+                continue;
+            }
+            let at = DMatrix::from_fn(d.len(), rows.len(), |i, c| self.a[(rows[c], i)]);
+            let z = nnls(&at, d);
+            let r = d - &at * &z;
+            // a direction a hair off a face's normal leaves a residual of that size, charged
+            if r.norm() <= 1e-6 {
+                let bound: f64 = rows
+                    .iter()
+                    .zip(z.iter())
+                    .map(|(&i, zi)| zi * self.b[i])
+                    .sum();
+                return bound + r.norm() * reach;
+            }
+        }
+        f64::INFINITY
     }
 
     fn support_all(&self, d: &DVector<f64>) -> Result<(f64, DVector<f64>)> {
@@ -227,7 +315,7 @@ impl Rows {
         )? {
             LpStatus::Optimal { x, .. } => {
                 let x = DVector::from_vec(x);
-                Ok((d.dot(&x), x))
+                Ok((self.certified(d, &x, self.reach()), x))
             }
             LpStatus::Unbounded => Err(PolytopeError::Unbounded),
             LpStatus::Infeasible => Err(PolytopeError::Empty),
