@@ -114,6 +114,7 @@ fn the_guaranteed_distance_holds_against_the_exact_vertices() {
     assert!(cases.len() >= 70, "{} rounded fixtures", cases.len());
     let settings = SimplifySettings::default();
     let (mut met, mut small) = (0, 0);
+    let mut unmet = Vec::new();
     for c in &cases {
         let r = simplify(&c.h, &settings).unwrap_or_else(|e| panic!("{}: {e}", c.name));
         // inside P: every point satisfies every given row
@@ -126,9 +127,12 @@ fn the_guaranteed_distance_holds_against_the_exact_vertices() {
             );
         }
         if !r.met {
+            unmet.push(format!("{} ({:.2e}·scale)", c.name, r.distance / r.scale));
+        }
+        // a run that did not meet the tolerance still claims its last hull's bound
+        if !r.distance.is_finite() {
             continue;
         }
-        met += 1;
         // P within the distance of conv V: d_H(P, conv V) = max over unit u of h_P(u) − h_V(u),
         // with h_P exact on the exact vertices. Any u gives a lower bound of d_H, which must not
         // exceed the claim: the directions from the exact vertices farthest beyond conv V's
@@ -168,21 +172,25 @@ fn the_guaranteed_distance_holds_against_the_exact_vertices() {
             c.name,
             r.distance
         );
-        if r.vertices.ncols() <= 2 * c.hull_vertices + 10 {
-            small += 1;
+        if r.met {
+            met += 1;
+            if r.vertices.ncols() <= 2 * c.hull_vertices + 10 {
+                small += 1;
+            }
         }
     }
-    // measured: 94 of 96 meet 1e-6·scale, 91 of them with at most 2× + 10 the original hull's
+    // measured: 94 of 96 meet 1e-6·scale, all 94 with at most 2× + 10 the original hull's
     // vertices; the other two end at their round limit and say so (met: false, with the bound
-    // of the last hull)
+    // of the last hull, which is checked above like every other claim)
     assert!(
         met * 100 >= cases.len() * 90,
         "{met} of {} met the tolerance",
         cases.len()
     );
     eprintln!(
-        "{met} of {} met, {small} near the original hull's count",
-        cases.len()
+        "{met} of {} met, {small} near the original hull's count; not met: {}",
+        cases.len(),
+        unmet.join(", ")
     );
     assert!(
         small * 10 >= met * 9,

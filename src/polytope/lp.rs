@@ -39,6 +39,24 @@ pub fn solve(
     e: &DMatrix<f64>,
     f: &[f64],
 ) -> Result<LpStatus> {
+    run(p, c, a, b, e, f).map(|(status, _)| status)
+}
+
+/// minimise cᵀx s.t. A x ≤ b, with the solver's multipliers z ≥ 0 of the rows (empty unless
+/// optimal). Aᵀz ≈ −c: a caller that needs a sound bound checks the certificate itself (weak
+/// duality needs only z ≥ 0, not optimality).
+pub fn solve_with_dual(c: &[f64], a: &DMatrix<f64>, b: &[f64]) -> Result<(LpStatus, Vec<f64>)> {
+    run(None, c, a, b, &DMatrix::zeros(0, c.len()), &[])
+}
+
+fn run(
+    p: Option<&DMatrix<f64>>,
+    c: &[f64],
+    a: &DMatrix<f64>,
+    b: &[f64],
+    e: &DMatrix<f64>,
+    f: &[f64],
+) -> Result<(LpStatus, Vec<f64>)> {
     let n = c.len();
     debug_assert!(a.ncols() == n || a.nrows() == 0);
     debug_assert!(e.ncols() == n || e.nrows() == 0);
@@ -77,15 +95,18 @@ pub fn solve(
     solver.solve();
     let sol = &solver.solution;
     match sol.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(LpStatus::Optimal {
-            x: sol.x.clone(),
-            value: sol.obj_val,
-        }),
+        SolverStatus::Solved | SolverStatus::AlmostSolved => Ok((
+            LpStatus::Optimal {
+                x: sol.x.clone(),
+                value: sol.obj_val,
+            },
+            sol.z[me..].to_vec(),
+        )),
         SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-            Ok(LpStatus::Infeasible)
+            Ok((LpStatus::Infeasible, Vec::new()))
         }
         SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
-            Ok(LpStatus::Unbounded)
+            Ok((LpStatus::Unbounded, Vec::new()))
         }
         other => Err(PolytopeError::Solver(format!(
             "Clarabel ended with {other:?} on a problem with {n} variables and {} rows",

@@ -22,11 +22,17 @@
 //!
 //!   one small second-order cone program per vertex of Q. J(q) is read off quickhull's
 //!   triangulation (the simplices that contain q), so no incidence tolerance decides which
-//!   cones cover the sphere; the bound is loose where many simplices meet at q. Where it exceeds the target, the direction Σ λⱼ cⱼ of its
-//!   maximiser is the next LP: P's farthest point there is added.
+//!   cones cover the sphere; the bound is loose where many simplices meet at q. Where it
+//!   exceeds the target, the direction Σ λⱼ cⱼ of its maximiser is the next LP: P's farthest
+//!   point there is added.
 //! * V ⊆ P exactly: every LP maximiser is pulled toward the Chebyshev centre until every row
-//!   holds in floating point. h_P(cⱼ) is the LP's value plus [`SUPPORT_MARGIN`] · scale, for
-//!   the solver's optimality gap.
+//!   holds in floating point.
+//! * h_P(cⱼ) is bounded above by weak duality, not by the LP's value: the solver's multipliers
+//!   z ≥ 0 give cᵀy = zᵀAy + rᵀy ≤ zᵀb + ‖r‖₁ ‖y‖_∞ for every y ∈ P, with r = c − Aᵀz, and
+//!   the rounding of both sums charged in the worst case. ‖y‖_∞ is bounded from the 2n box
+//!   LPs' own certificates (a fixed point: ±yᵢ ≤ baseᵢ + residᵢ ‖y‖_∞), so nothing rests on
+//!   the solver's accuracy, only on z ≥ 0. An interior-point LP's value is not an upper bound:
+//!   on rounded fixtures it fell 2.3e-9·scale below the exact h_P.
 //!
 //! This is the inner half of the sandwich methods of polyhedral approximation (Kamenev;
 //! Lotov, Bushenkov & Kamenev 2004), with the outer half replaced by the cone bound, which
@@ -42,16 +48,21 @@ use super::affine::affine_frame;
 use super::error::{PolytopeError, Result};
 use super::hrep::HRep;
 use super::hull::full_hull;
-use super::lp::{solve, LpStatus};
+use super::lp::{solve, solve_with_dual, LpStatus};
 use super::quickhull::Check;
 use super::tolerance::{point_scale, DIST_TOL, FLAT_TOL, MIN_SCALE};
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 use std::collections::HashMap;
 
-/// Added to every LP support value (relative to the scale) so that h_P is an upper bound:
-/// 100 × the LP's gap tolerance of 1e-11.
-pub const SUPPORT_MARGIN: f64 = 1e-9;
+/// The smallest tolerance [`SimplifySettings::validate`] accepts, relative to the scale:
+/// 1000 × the LP solver's gap tolerance of 1e-11, near which the certified support values
+/// (weak duality, see `Rows::certificate`) stop closing the facet gaps.
+pub const MIN_TOL: f64 = 1e-8;
+
+/// The floating-point charge per term of a certificate's sums: f64's machine epsilon, twice
+/// the unit roundoff, so that n terms are charged at least the worst-case γₙ = n·u/(1 − n·u).
+const ROUNDING: f64 = f64::EPSILON;
 
 /// A row is feasible for the working-set LP when its residual is at most this (relative).
 const ROW_FEAS: f64 = 1e-10;
@@ -62,7 +73,7 @@ const SAME_POINT: f64 = 1e-10;
 /// Settings of [`simplify`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimplifySettings {
-    /// Target two-sided Hausdorff distance, relative to the scale (≥ 1e-8).
+    /// Target two-sided Hausdorff distance, relative to the scale (≥ [`MIN_TOL`]).
     pub tol: f64,
     /// Largest number of refinement rounds.
     pub max_rounds: usize,
@@ -83,12 +94,11 @@ impl Default for SimplifySettings {
 impl SimplifySettings {
     /// Refuse settings no run could meet.
     pub fn validate(&self) -> Result<()> {
-        if !(self.tol.is_finite() && self.tol >= 10.0 * SUPPORT_MARGIN && self.tol < 1.0) {
+        if !(self.tol.is_finite() && self.tol >= MIN_TOL && self.tol < 1.0) {
             return Err(PolytopeError::InvalidArgument(format!(
                 "simplify tolerance {} must lie in [{:e}, 1): below that the LPs' own accuracy \
                  dominates the bound",
-                self.tol,
-                10.0 * SUPPORT_MARGIN
+                self.tol, MIN_TOL
             )));
         }
         if self.max_rounds == 0 || self.max_vertices == 0 {
@@ -145,59 +155,34 @@ fn unit_rows(h: &HRep) -> Result<(DMatrix<f64>, DVector<f64>)> {
     Ok((DMatrix::from_rows(&rows), DVector::from_vec(rhs)))
 }
 
-/// Lawson & Hanson's active-set non-negative least squares, min ‖A z − b‖ with z ≥ 0.
-pub fn nnls(a: &DMatrix<f64>, b: &DVector<f64>) -> DVector<f64> {
-    let n = a.ncols();
-    let mut z = DVector::zeros(n);
-    let mut passive = vec![false; n];
-    for _ in 0..3 * n + 3 {
-        let w = a.transpose() * (b - a * &z);
-        let Some(j) = (0..n)
-            .filter(|&j| !passive[j] && w[j] > 1e-15)
-            .max_by(|&p, &q| w[p].total_cmp(&w[q]))
-        else {
-            break;
-        };
-        passive[j] = true;
-        for _ in 0..3 * n + 3 {
-            let idx: Vec<usize> = (0..n).filter(|&j| passive[j]).collect();
-            let ap = a.select_columns(&idx);
-            let Ok(zp) = ap.svd(true, true).solve(b, 1e-15) else {
-                return z;
-            };
-            if zp.iter().all(|&v| v > 0.0) {
-                z.fill(0.0);
-                for (c, &j) in idx.iter().enumerate() {
-                    z[j] = zp[(c, 0)];
-                }
-                break;
-            }
-            let mut alpha = f64::INFINITY;
-            for (c, &j) in idx.iter().enumerate() {
-                if zp[(c, 0)] <= 0.0 {
-                    alpha = alpha.min(z[j] / (z[j] - zp[(c, 0)]));
-                }
-            }
-            for (c, &j) in idx.iter().enumerate() {
-                z[j] += alpha * (zp[(c, 0)] - z[j]);
-                if z[j] <= 1e-15 {
-                    z[j] = 0.0;
-                    passive[j] = false;
-                }
-            }
-        }
-    }
-    z
+/// One support LP's answer: the value dᵀx at the solver's point x, and an upper bound of
+/// h_P(d) certified by weak duality.
+#[derive(Debug, Clone)]
+struct Support {
+    value: f64,
+    bound: f64,
+    x: DVector<f64>,
+}
+
+/// A weak-duality certificate before the residual is charged: for every y in P,
+/// dᵀy ≤ `base` + `resid` · ‖y‖_∞.
+struct Certificate {
+    base: f64,
+    resid: f64,
 }
 
 /// The rows, their Chebyshev centre, and the working-set LP.
 struct Rows {
     a: DMatrix<f64>,
     b: DVector<f64>,
+    /// ‖aᵢ‖₁ of every row (for the rounding charge of the certificates).
+    a_l1: DVector<f64>,
     centre: DVector<f64>,
     slack: DVector<f64>,
-    /// Bounding box rows ±e_i ≤ h_P(±e_i) once known (keeps working-set LPs bounded).
+    /// Bounding box rows lo ≤ x ≤ hi, certified (keeps working-set LPs bounded).
     boxed: Option<(DVector<f64>, DVector<f64>)>,
+    /// A certified bound of ‖y‖_∞ over P (infinite before the box is known).
+    inf_norm: f64,
     scale: f64,
 }
 
@@ -206,25 +191,71 @@ impl Rows {
         self.a.ncols()
     }
 
-    /// A radius about 0 that holds P: the box's farthest corner once the box is known, else a
-    /// generous multiple of the scale (only residuals of order 1e-15 are charged on it).
-    fn reach(&self) -> f64 {
-        match &self.boxed {
-            Some((lo, hi)) => lo
-                .iter()
-                .zip(hi.iter())
-                .map(|(l, h)| l.abs().max(h.abs()).powi(2))
-                .sum::<f64>()
-                .sqrt(),
-            None => 1e3 * self.scale,
+    /// The certificate of multipliers z ≥ 0 on the given rows (and on the box rows
+    /// x_j ≤ hi_j, −x_j ≤ −lo_j, interleaved, when `z_box` is given): for y ∈ P,
+    /// dᵀy = zᵀ(Ay) + rᵀy ≤ zᵀb + ‖r‖₁‖y‖_∞ with r = d − Aᵀz. Negative multipliers (the
+    /// solver's rounding) are set to zero, which keeps the inequality; the floating-point
+    /// error of zᵀb and of r is charged at `ROUNDING` per term, in the worst case.
+    fn certificate(
+        &self,
+        d: &DVector<f64>,
+        rows: &[usize],
+        z: &[f64],
+        z_box: Option<&[f64]>,
+    ) -> Certificate {
+        let n = self.dim();
+        let mut r = d.clone();
+        let (mut base, mut abs_b, mut abs_a) = (0.0, 0.0, d.iter().map(|x| x.abs()).sum::<f64>());
+        for (&i, &zi) in rows.iter().zip(z) {
+            let zi = zi.max(0.0);
+            if zi == 0.0 {
+                continue;
+            }
+            for j in 0..n {
+                r[j] -= zi * self.a[(i, j)];
+            }
+            base += zi * self.b[i];
+            abs_b += (zi * self.b[i]).abs();
+            abs_a += zi * self.a_l1[i];
+        }
+        let mut terms = rows.len();
+        if let (Some(zb), Some((lo, hi))) = (z_box, &self.boxed) {
+            for j in 0..n {
+                let (up, down) = (zb[2 * j].max(0.0), zb[2 * j + 1].max(0.0));
+                r[j] -= up - down;
+                base += up * hi[j] - down * lo[j];
+                abs_b += (up * hi[j]).abs() + (down * lo[j]).abs();
+                abs_a += up + down;
+            }
+            terms += 2 * n;
+        }
+        let gamma = ROUNDING * (terms + n + 2) as f64;
+        Certificate {
+            base: base + gamma * abs_b,
+            resid: r.iter().map(|x| x.abs()).sum::<f64>() + gamma * abs_a,
+        }
+    }
+
+    /// The certified bound: the certificate's residual charged on ‖y‖_∞ ≤ `inf_norm`.
+    fn charged(&self, c: &Certificate) -> f64 {
+        if c.resid == 0.0 {
+            return c.base;
+        }
+        let bound = c.base + c.resid * self.inf_norm;
+        // a bound that is not finite is still a (useless) bound
+        if bound.is_nan() {
+            f64::INFINITY
+        } else {
+            bound
         }
     }
 
     /// max dᵀx over P on a working set of rows, grown until every row holds.
-    fn support(&self, d: &DVector<f64>) -> Result<(f64, DVector<f64>)> {
+    fn support(&self, d: &DVector<f64>) -> Result<Support> {
         let (m, n) = self.a.shape();
         let Some((lo, hi)) = &self.boxed else {
-            return self.support_all(d);
+            let (s, _) = self.support_all(d)?;
+            return Ok(s);
         };
         let score: Vec<f64> = (0..m).map(|i| self.a.row(i).dot(&d.transpose())).collect();
         let mut order: Vec<usize> = (0..m).collect();
@@ -250,11 +281,10 @@ impl Rows {
                 b.push(-lo[j]);
             }
             let c: Vec<f64> = d.iter().map(|x| -x).collect();
-            let empty = DMatrix::zeros(0, n);
             // a working-set LP the solver cannot finish is solved on every row instead
-            let x = match solve(None, &c, &a, &b, &empty, &[]) {
-                Ok(LpStatus::Optimal { x, .. }) => DVector::from_vec(x),
-                _ => return self.support_all(d),
+            let (x, z) = match solve_with_dual(&c, &a, &b) {
+                Ok((LpStatus::Optimal { x, .. }, z)) => (DVector::from_vec(x), z),
+                _ => return Ok(self.support_all(d)?.0),
             };
             let res = &self.a * &x - &self.b;
             let mut viol: Vec<(f64, usize)> = (0..m)
@@ -262,7 +292,14 @@ impl Rows {
                 .map(|i| (res[i], i))
                 .collect();
             if viol.is_empty() {
-                return Ok((self.certified(d, &x, self.reach()), x));
+                // every row of the working set and the box is a valid inequality of P, so the
+                // multipliers certify a bound of h_P(d) whatever the solver's accuracy
+                let cert = self.certificate(d, &work, &z[..k], Some(&z[k..]));
+                return Ok(Support {
+                    value: d.dot(&x),
+                    bound: self.charged(&cert),
+                    x,
+                });
             }
             viol.sort_by(|p, q| q.0.total_cmp(&p.0));
             for &(_, i) in viol.iter().take(4 * n) {
@@ -270,55 +307,26 @@ impl Rows {
                 work.push(i);
             }
         }
-        self.support_all(d)
+        Ok(self.support_all(d)?.0)
     }
 
-    /// A certified upper bound of h_P(d) from a near-optimal x: multipliers z ≥ 0 on the rows
-    /// active at x with Σ zᵢaᵢ = d (NNLS) give dᵀy = zᵀAy ≤ zᵀb for every y ∈ P (weak duality);
-    /// the residual of the equation is charged on a ball of radius `reach` about 0. Infinite
-    /// when no active set carries d (x was not optimal).
-    fn certified(&self, d: &DVector<f64>, x: &DVector<f64>, reach: f64) -> f64 {
-        let res = &self.a * x - &self.b;
-        for act in [1e-9, 1e-7, 1e-5] {
-            let rows: Vec<usize> = (0..res.len())
-                .filter(|&i| res[i] >= -act * self.scale)
-                .collect();
-            if rows.is_empty() {
-                continue;
-            }
-            let at = DMatrix::from_fn(d.len(), rows.len(), |i, c| self.a[(rows[c], i)]);
-            let z = nnls(&at, d);
-            let r = d - &at * &z;
-            // a direction a hair off a face's normal leaves a residual of that size, charged
-            if r.norm() <= 1e-6 {
-                let bound: f64 = rows
-                    .iter()
-                    .zip(z.iter())
-                    .map(|(&i, zi)| zi * self.b[i])
-                    .sum();
-                return bound + r.norm() * reach;
-            }
-        }
-        f64::INFINITY
-    }
-
-    fn support_all(&self, d: &DVector<f64>) -> Result<(f64, DVector<f64>)> {
-        let n = self.dim();
+    /// max dᵀx over P on every row, with its certificate (charged on `inf_norm`).
+    fn support_all(&self, d: &DVector<f64>) -> Result<(Support, Certificate)> {
         let c: Vec<f64> = d.iter().map(|x| -x).collect();
-        match solve(
-            None,
-            &c,
-            &self.a,
-            self.b.as_slice(),
-            &DMatrix::zeros(0, n),
-            &[],
-        )? {
-            LpStatus::Optimal { x, .. } => {
+        match solve_with_dual(&c, &self.a, self.b.as_slice())? {
+            (LpStatus::Optimal { x, .. }, z) => {
                 let x = DVector::from_vec(x);
-                Ok((self.certified(d, &x, self.reach()), x))
+                let all: Vec<usize> = (0..self.a.nrows()).collect();
+                let cert = self.certificate(d, &all, &z, None);
+                let s = Support {
+                    value: d.dot(&x),
+                    bound: self.charged(&cert),
+                    x,
+                };
+                Ok((s, cert))
             }
-            LpStatus::Unbounded => Err(PolytopeError::Unbounded),
-            LpStatus::Infeasible => Err(PolytopeError::Empty),
+            (LpStatus::Unbounded, _) => Err(PolytopeError::Unbounded),
+            (LpStatus::Infeasible, _) => Err(PolytopeError::Empty),
         }
     }
 
@@ -462,39 +470,53 @@ pub fn simplify(h: &HRep, settings: &SimplifySettings) -> Result<Simplified> {
         )));
     }
     let slack = &b - &a * &centre;
+    let a_l1 = DVector::from_fn(a.nrows(), |i, _| a.row(i).abs().sum());
     let mut rows = Rows {
         a,
         b,
+        a_l1,
         centre,
         slack,
         boxed: None,
+        inf_norm: f64::INFINITY,
         scale: rough,
     };
     let mut lps = 0usize;
-    // the box: 2n LPs on all rows
+    // the box: 2n LPs on all rows. Their certificates say ±y_i ≤ base + resid·‖y‖_∞ on P, so
+    // ‖y‖_∞ ≤ max base / (1 − max resid) whenever the residuals are below 1: a bound of P's
+    // extent that assumes none
     let mut points: Vec<DVector<f64>> = Vec::new();
-    let (mut lo, mut hi) = (DVector::zeros(n), DVector::zeros(n));
+    let mut certs = Vec::with_capacity(2 * n);
     for i in 0..n {
         for s in [1.0, -1.0] {
             let d = DVector::from_fn(n, |j, _| if i == j { s } else { 0.0 });
-            let (v, x) = rows.support_all(&d)?;
+            let (sup, cert) = rows.support_all(&d)?;
             lps += 1;
-            if s > 0.0 {
-                hi[i] = v;
-            } else {
-                lo[i] = -v;
-            }
-            points.push(rows.pull_inside(&x));
+            certs.push(cert);
+            points.push(rows.pull_inside(&sup.x));
         }
     }
+    let resid = certs.iter().map(|c| c.resid).fold(0.0, f64::max);
+    let base = certs.iter().map(|c| c.base).fold(0.0, f64::max);
+    if resid.is_nan() || resid >= 0.5 {
+        return Err(PolytopeError::Numerical(format!(
+            "simplify: the box LPs' multipliers leave a residual of {resid:.3e}; no bound of \
+             the set's extent follows"
+        )));
+    }
+    // the division's own rounding, charged generously
+    rows.inf_norm = base / (1.0 - resid) * (1.0 + 1e-12);
+    let hi = DVector::from_fn(n, |i, _| rows.charged(&certs[2 * i]));
+    let lo = DVector::from_fn(n, |i, _| -rows.charged(&certs[2 * i + 1]));
+    rows.inf_norm = rows.inf_norm.min(
+        lo.iter()
+            .chain(hi.iter())
+            .fold(0.0, |m: f64, x| m.max(x.abs())),
+    );
     let scale = point_scale(lo.iter().chain(hi.iter()).chain(rows.centre.iter())).max(MIN_SCALE);
     rows.scale = scale;
-    let margin = SUPPORT_MARGIN * scale;
     let target = settings.tol * scale;
-    rows.boxed = Some((
-        lo - DVector::from_element(n, margin),
-        hi + DVector::from_element(n, margin),
-    ));
+    rows.boxed = Some((lo, hi));
     let mut rounds = 0;
     loop {
         // full-dimensional start: add supports orthogonal to the points' affine hull
@@ -507,9 +529,9 @@ pub fn simplify(h: &HRep, settings: &SimplifySettings) -> Result<Simplified> {
         for j in 0..comp.ncols() {
             for s in [1.0, -1.0] {
                 let d = comp.column(j) * s;
-                let (_, x) = rows.support(&d)?;
+                let sup = rows.support(&d)?;
                 lps += 1;
-                points.push(rows.pull_inside(&x));
+                points.push(rows.pull_inside(&sup.x));
             }
         }
         rounds += 1;
@@ -521,7 +543,7 @@ pub fn simplify(h: &HRep, settings: &SimplifySettings) -> Result<Simplified> {
         }
     }
     // facet supports survive the rebuilds of Q that leave the facet alone
-    let mut cache: HashMap<Vec<i64>, (f64, DVector<f64>)> = HashMap::new();
+    let mut cache: HashMap<Vec<i64>, Support> = HashMap::new();
     let key = |d: &DVector<f64>, off: f64| -> Vec<i64> {
         d.iter()
             .chain(std::iter::once(&(off / scale)))
@@ -550,7 +572,7 @@ pub fn simplify(h: &HRep, settings: &SimplifySettings) -> Result<Simplified> {
                 }
             }
         }
-        let solved: Vec<Result<(f64, DVector<f64>)>> = distinct
+        let solved: Vec<Result<Support>> = distinct
             .par_iter()
             .map(|&j| rows.support(&dirs[j]))
             .collect();
@@ -558,20 +580,19 @@ pub fn simplify(h: &HRep, settings: &SimplifySettings) -> Result<Simplified> {
         for (&j, r) in distinct.iter().zip(solved) {
             cache.insert(key(&dirs[j], offs[j]), r?);
         }
-        let facet: Vec<&(f64, DVector<f64>)> =
-            (0..nf).map(|j| &cache[&key(&dirs[j], offs[j])]).collect();
-        let hp: Vec<f64> = facet.iter().map(|(v, _)| v + margin).collect();
+        let facet: Vec<&Support> = (0..nf).map(|j| &cache[&key(&dirs[j], offs[j])]).collect();
+        let hp: Vec<f64> = facet.iter().map(|f| f.bound).collect();
         // the farthest points beyond Q's facets, largest gap first; a candidate within half its
         // own gap of one already taken this round waits for the next round (neighbouring facets
         // find the same vertex cluster of P, and one point of it changes all their gaps)
         let mut beyond: Vec<(f64, usize)> = (0..nf)
-            .map(|j| (facet[j].0 - offs[j], j))
+            .map(|j| (facet[j].value - offs[j], j))
             .filter(|&(g, _)| g > target)
             .collect();
         beyond.sort_by(|a, b| b.0.total_cmp(&a.0));
         let mut new_points: Vec<DVector<f64>> = Vec::new();
         for (g, j) in beyond {
-            let x = &facet[j].1;
+            let x = &facet[j].x;
             let r = (0.5 * g).max(target);
             if new_points.iter().all(|p| (p - x).norm() > r) {
                 new_points.push(x.clone());
@@ -604,11 +625,10 @@ pub fn simplify(h: &HRep, settings: &SimplifySettings) -> Result<Simplified> {
             if distance <= target || last {
                 break;
             }
-            let found: Vec<Result<(f64, DVector<f64>)>> =
-                far.par_iter().map(|d| rows.support(d)).collect();
+            let found: Vec<Result<Support>> = far.par_iter().map(|d| rows.support(d)).collect();
             lps += far.len();
             for r in found {
-                new_points.push(r?.1);
+                new_points.push(r?.x);
             }
         }
         let mut kept: Vec<DVector<f64>> = bd.vertices.iter().map(|&k| points[k].clone()).collect();
