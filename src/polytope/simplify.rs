@@ -96,7 +96,7 @@ impl SimplifySettings {
     pub fn validate(&self) -> Result<()> {
         if !(self.tol.is_finite() && self.tol >= MIN_TOL && self.tol < 1.0) {
             return Err(PolytopeError::InvalidArgument(format!(
-                "simplify tolerance {} must lie in [{:e}, 1): below that the LPs' own accuracy \
+                "simplify tolerance {:e} must lie in [{:e}, 1): below that the LPs' own accuracy \
                  dominates the bound",
                 self.tol, MIN_TOL
             )));

@@ -188,17 +188,22 @@ pub(super) fn dual_hull(
         )
     };
     // The polar hull first (fast); if rounding defeats it, the walk over the vertex graph on
-    // the rows themselves; if even that fails, the polar hull with coarser tolerances.
+    // the rows themselves; if even that fails, the polar hull with coarser tolerances (and
+    // the first one, when visibly rounded rows skipped it).
     let done = |r: (Vec<usize>, Vec<DVector<f64>>)| finish(h, frame, rows, r.0, r.1, scale);
-    match attempt(DUAL_TOL_BOOSTS[0]) {
-        Err(PolytopeError::Numerical(_)) => {}
-        other => return other.map(done),
+    // rows that are visibly rounded go to the walk first: the polar attempt would fail there
+    let rounded = exact.is_some_and(|e| e.dim() == q && super::rounded::looks_rounded(e));
+    if !rounded {
+        match attempt(DUAL_TOL_BOOSTS[0]) {
+            Err(PolytopeError::Numerical(_)) => {}
+            other => return other.map(done),
+        }
     }
     let mut last = match pivot_fallback(rows, &uniq, c, q, scale, exact) {
         Err(e @ PolytopeError::Numerical(_)) => e,
         other => return other.map(done),
     };
-    for &boost in &DUAL_TOL_BOOSTS[1..] {
+    for &boost in &DUAL_TOL_BOOSTS[usize::from(!rounded)..] {
         match attempt(boost) {
             Err(e @ PolytopeError::Numerical(_)) => last = e,
             other => return other.map(done),

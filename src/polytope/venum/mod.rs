@@ -21,6 +21,7 @@ mod dual;
 mod implicit;
 mod pivot;
 mod rescale;
+mod rounded;
 
 use super::affine::{orthonormal_complement, AffineFrame};
 use super::canonical::Canonical;

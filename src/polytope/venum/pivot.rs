@@ -190,12 +190,15 @@ struct LuDd {
     q: usize,
     m: Vec<Dd>,
     perm: Vec<usize>,
+    /// 1 / U's diagonal.
+    inv_diag: Vec<Dd>,
 }
 
 impl LuDd {
     fn new(mut m: Vec<Dd>, q: usize) -> Option<Self> {
         let big = m.iter().fold(0.0_f64, |b, x| b.max(x.hi.abs()));
         let mut perm: Vec<usize> = (0..q).collect();
+        let mut inv_diag = Vec::with_capacity(q);
         for col in 0..q {
             let p = (col..q)
                 .max_by(|&i, &j| m[i * q + col].hi.abs().total_cmp(&m[j * q + col].hi.abs()))?;
@@ -208,9 +211,12 @@ impl LuDd {
                 }
                 perm.swap(p, col);
             }
-            let piv = m[col * q + col];
+            // one division per column: the multipliers and the back substitution use the
+            // reciprocal (a few units of 2⁻¹⁰⁶ either way; divisions dominated the cost)
+            let inv = Dd::from(1.0).div(m[col * q + col]);
+            inv_diag.push(inv);
             for i in col + 1..q {
-                let f = m[i * q + col].div(piv);
+                let f = m[i * q + col] * inv;
                 m[i * q + col] = f;
                 if f.hi == 0.0 {
                     continue;
@@ -221,7 +227,12 @@ impl LuDd {
                 }
             }
         }
-        Some(Self { q, m, perm })
+        Some(Self {
+            q,
+            m,
+            perm,
+            inv_diag,
+        })
     }
     fn solve(&self, rhs: Vec<Dd>) -> Option<Vec<Dd>> {
         let q = self.q;
@@ -237,7 +248,7 @@ impl LuDd {
             for (j, xj) in x.iter().enumerate().skip(i + 1) {
                 s -= self.m[i * q + j] * *xj;
             }
-            x[i] = s.div(self.m[i * q + i]);
+            x[i] = s * self.inv_diag[i];
         }
         x.iter().all(|v| v.hi.is_finite()).then_some(x)
     }
@@ -269,9 +280,37 @@ pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> 
     active.push(act);
     verts.push(start);
     queue.push_back(0usize);
+    // per vertex: the sorted rows of the edge it was reached by (that edge leads back to a
+    // known vertex and is not walked again), and its edges when a pivot from the neighbour's
+    // gave them (with the number of pivots since a fresh factorisation)
+    let mut came_by: Vec<Option<Vec<usize>>> = vec![None];
+    let mut inherited: Vec<Option<(Vec<Edge>, usize)>> = vec![None];
     while let Some(v) = queue.pop_front() {
-        for edge in edges_at(rows, &verts[v], &active[v])? {
-            let Some(y) = walk(rows, &verts[v], &edge)? else {
+        let (edges, age) = match inherited[v].take() {
+            Some(e) => e,
+            None => (edges_at(rows, &verts[v], &active[v])?, 0),
+        };
+        let back = came_by[v].take();
+        let simple = active[v].len() == rows.q
+            && edges.len() == rows.q
+            && edges.iter().all(|e| e.exact.is_some());
+        for (j, edge) in edges.iter().enumerate() {
+            let mut basis = edge.basis.clone();
+            basis.sort_unstable();
+            if back.as_ref() == Some(&basis) {
+                continue;
+            }
+            let Some((ahead, idx)) = walk(rows, &verts[v], edge)? else {
+                continue;
+            };
+            // every other edge is walked from both ends, so about half the walks reach a known
+            // vertex: the point x0 + t·d (double-double, within about 1e-30 of the exact vertex,
+            // far inside the merge tolerance) finds it, and only a new vertex pays for its
+            // exact basic solution (which keeps rounding from accumulating along the walk)
+            if index.find(&ahead, &verts).is_some() {
+                continue;
+            }
+            let Some(y) = rows.basic_solution(&idx) else {
                 continue;
             };
             if index.find(&y, &verts).is_some() {
@@ -288,9 +327,23 @@ pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> 
                     limit: MAX_PIVOT_VERTICES,
                 });
             }
+            let entering = *idx.last().expect("the basis and the entering row");
+            let same_rows = act.len() == rows.q && {
+                let mut a = act.clone();
+                let mut b = idx.clone();
+                a.sort_unstable();
+                b.sort_unstable();
+                a == b
+            };
+            let pivoted = (simple && same_rows && age + 1 < PIVOTS_PER_FACTORISATION)
+                .then(|| pivot_edges(rows, &edges, j, entering))
+                .flatten()
+                .map(|e| (e, age + 1));
             index.insert(&y, id);
             active.push(act);
             verts.push(y);
+            came_by.push(Some(basis));
+            inherited.push(pivoted);
             queue.push_back(id);
         }
     }
@@ -420,6 +473,65 @@ fn edges_at(rows: &Rows, _y: &[Dd], act: &[usize]) -> Result<Vec<Edge>> {
         return Ok(cone_edges_exact(rows, act));
     }
     cone_edges(rows, act)
+}
+
+/// A fresh double-double factorisation of a simple vertex's rows at least every this many
+/// vertices along a walk: the pivot update of the edge directions ([`pivot_edges`]) is exact
+/// up to double-double rounding, which a chain of updates would accumulate.
+const PIVOTS_PER_FACTORISATION: usize = 8;
+
+/// The edges at the simple vertex reached from a simple vertex along its edge `j`, stopped by
+/// row `k`: the simplex method's update of −B⁻¹'s columns when row k replaces the row that
+/// edge j left. With dᵢ the directions at the old vertex (aᵣ·dᵢ = −δᵣᵢ on its rows),
+/// dᵢ' = dᵢ − (a_k·dᵢ / a_k·d_j) d_j keeps aᵣ·dᵢ' = −δᵣᵢ on the new rows; the edge back along
+/// d_j becomes −d_j / a_k·d_j on edge j's rows. O(q²) double-double operations
+/// instead of a q × q factorisation and q solves. None when a_k·d_j is not positive (the row
+/// did not stop the move, so the rows are not what the walk assumed).
+fn pivot_edges(rows: &Rows, edges: &[Edge], j: usize, k: usize) -> Option<Vec<Edge>> {
+    let dj = edges[j].exact.as_ref()?;
+    let alpha = rows.dot(k, dj);
+    if !alpha.gt(0.0) {
+        return None;
+    }
+    let mut out = Vec::with_capacity(edges.len());
+    // the edge back (it leaves row k): −d_j / a_k·d_j on the rows of edge j. The walk skips
+    // it, but a complete set of q edges is what the next pivot starts from
+    let back: Vec<Dd> = dj.iter().map(|&b| -b.div(alpha)).collect();
+    out.push(Edge {
+        basis: edges[j].basis.clone(),
+        dir: back.iter().map(|x| x.hi).collect(),
+        exact: Some(back),
+    });
+    for (i, e) in edges.iter().enumerate() {
+        if i == j {
+            continue;
+        }
+        let di = e.exact.as_ref()?;
+        let f = rows.dot(k, di).div(alpha);
+        let d: Vec<Dd> = di.iter().zip(dj).map(|(&a, &b)| a - f * b).collect();
+        // the edge keeps the rows of the old one except the row edge j left, plus k
+        let left = edges[i]
+            .basis
+            .iter()
+            .copied()
+            .find(|r| !edges[j].basis.contains(r));
+        let mut basis: Vec<usize> = e
+            .basis
+            .iter()
+            .copied()
+            .filter(|&r| Some(r) != left)
+            .collect();
+        basis.push(k);
+        if basis.len() != rows.q - 1 {
+            return None;
+        }
+        out.push(Edge {
+            basis,
+            dir: d.iter().map(|x| x.hi).collect(),
+            exact: Some(d),
+        });
+    }
+    Some(out)
 }
 
 /// The extreme rays of {d : aᵢ·d ≤ 0, i ∈ act} by brute force over the (q − 1)-subsets of
@@ -568,8 +680,10 @@ fn cone_edges(rows: &Rows, act: &[usize]) -> Result<Vec<Edge>> {
     Ok(edges)
 }
 
-/// The vertex at the far end of an edge from y, or None if the edge's line misses the set.
-fn walk(rows: &Rows, y: &[Dd], e: &Edge) -> Result<Option<Vec<Dd>>> {
+/// The far end of an edge from y: the point x0 + t·d on the edge's line, and the rows (the
+/// edge's basis and the entering row) whose basic solution is that vertex; None if the edge's
+/// line misses the set.
+fn walk(rows: &Rows, y: &[Dd], e: &Edge) -> Result<Option<(Vec<Dd>, Vec<usize>)>> {
     let q = rows.q;
     // the line {aᵢ·x = bᵢ, i ∈ basis} exactly: its direction d and a point x0 on it (y itself
     // when y is a basic solution containing the basis, else the point with dir·x0 = dir·y)
@@ -593,12 +707,13 @@ fn walk(rows: &Rows, y: &[Dd], e: &Edge) -> Result<Option<Vec<Dd>>> {
             (d, x0)
         }
     };
-    let Some((k, _)) = ratio_test(rows, &x0, &d, &e.basis) else {
+    let Some((k, t)) = ratio_test(rows, &x0, &d, &e.basis) else {
         return Err(PolytopeError::Unbounded);
     };
     let mut idx = e.basis.clone();
     idx.push(k);
-    Ok(rows.basic_solution(&idx))
+    let ahead = x0.iter().zip(&d).map(|(&x, &di)| x + t * di).collect();
+    Ok(Some((ahead, idx)))
 }
 
 /// The row that stops x0 + t·d first (t ≥ 0), decided exactly: f64 intervals for every row,

@@ -1,0 +1,80 @@
+//! Is an H-form visibly rounded? Then the polar hull is skipped.
+//!
+//! Rows printed with 6 to 12 significant digits (MPT3 exports, CSV files, the 9-digit
+//! fixtures of `tests/fixtures/rounded/`) split every degenerate vertex of the polytope they
+//! came from into a cluster of exact vertices 1e-11 to 1e-5 apart. The polar hull's f64
+//! orientation tests cannot resolve those clusters: its attempt fails its checks, and the
+//! walk of [`super::pivot`] answers. On the 24 rounded fixtures the failed attempt was 15–20 %
+//! of the time. This test costs two decimal round trips per number.
+//!
+//! Rows with few digits (boxes, cross-polytopes, integer data) are kept on the polar path:
+//! their degeneracy is exact, which the polar hull handles and the walk pays for.
+
+use crate::polytope::hrep::HRep;
+
+/// At most this many significant digits: a number that survives a round trip through 12
+/// digits was printed with at most 12.
+const ROUNDED_DIGITS: usize = 12;
+
+/// A number that survives a round trip through this many digits is "nice" (0.5, 3, 0.125).
+const NICE_DIGITS: usize = 5;
+
+/// Does x survive printing with `digits` significant digits?
+fn round_trips(x: f64, digits: usize) -> bool {
+    format!("{:.*e}", digits - 1, x)
+        .parse::<f64>()
+        .is_ok_and(|y| y == x)
+}
+
+/// Every number of the rows has at most [`ROUNDED_DIGITS`] significant digits, and at least
+/// half of the nonzero ones have more than [`NICE_DIGITS`].
+pub(super) fn looks_rounded(h: &HRep) -> bool {
+    let (mut nonzero, mut long) = (0usize, 0usize);
+    for &x in h.a.iter().chain(h.b.iter()) {
+        if x == 0.0 {
+            continue;
+        }
+        if !round_trips(x, ROUNDED_DIGITS) {
+            return false;
+        }
+        nonzero += 1;
+        if !round_trips(x, NICE_DIGITS) {
+            long += 1;
+        }
+    }
+    nonzero > 0 && 2 * long >= nonzero
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{DMatrix, DVector};
+
+    fn h(a: &[f64], b: &[f64]) -> HRep {
+        HRep::new(
+            DMatrix::from_row_slice(b.len(), a.len() / b.len(), a),
+            DVector::from_column_slice(b),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn nine_digits_are_rounded_full_precision_and_nice_numbers_are_not() {
+        let nine = h(
+            &[0.123456789, -0.987654321, -0.5, 0.333333333],
+            &[1.23456789, 2.0],
+        );
+        assert!(looks_rounded(&nine));
+        let third = 1.0 / 3.0;
+        let full = h(
+            &[third, -0.987654321, -0.5, 0.333333333],
+            &[1.23456789, 2.0],
+        );
+        assert!(!looks_rounded(&full));
+        let square = h(
+            &[1.0, 0.0, -1.0, 0.0, 0.0, 1.0, 0.0, -1.0],
+            &[1.0, 1.0, 0.5, 0.5],
+        );
+        assert!(!looks_rounded(&square));
+    }
+}
