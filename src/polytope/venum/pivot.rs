@@ -134,6 +134,17 @@ impl Rows {
         }
         (s, self.gamma * m)
     }
+    /// The f64 slack bᵢ − aᵢ·x and a bound of its error (x's own rounding, |x.lo| ≤ ε|x.hi|,
+    /// is inside the margin of gamma).
+    fn slack_f64(&self, i: usize, xf: &[f64]) -> (f64, f64) {
+        let (ax, es) = self.dot_f64(i, xf);
+        (self.b[i] - ax, es + self.gamma * self.b[i].abs())
+    }
+    /// [`Rows::slack_f64`] of every row at x.
+    fn slacks_f64(&self, x: &[Dd]) -> Vec<(f64, f64)> {
+        let xf: Vec<f64> = x.iter().map(|v| v.hi).collect();
+        (0..self.len()).map(|i| self.slack_f64(i, &xf)).collect()
+    }
     fn standing(&self, i: usize, x: &[Dd], xf: &[f64]) -> Standing {
         let (ax, e) = self.dot_f64(i, xf);
         let s = self.b[i] - ax;
@@ -291,6 +302,7 @@ pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> 
             None => (edges_at(rows, &verts[v], &active[v])?, 0),
         };
         let back = came_by[v].take();
+        let mut slack_at_v = None;
         let simple = active[v].len() == rows.q
             && edges.len() == rows.q
             && edges.iter().all(|e| e.exact.is_some());
@@ -300,7 +312,7 @@ pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> 
             if back.as_ref() == Some(&basis) {
                 continue;
             }
-            let Some((ahead, idx)) = walk(rows, &verts[v], edge)? else {
+            let Some((ahead, idx)) = walk(rows, &verts[v], edge, &mut slack_at_v)? else {
                 continue;
             };
             // every other edge is walked from both ends, so about half the walks reach a known
@@ -381,9 +393,9 @@ fn first_vertex(rows: &Rows, c: &[f64]) -> Result<Vec<Dd>> {
             ));
         };
         let neg: Vec<Dd> = d.iter().map(|x| -*x).collect();
-        let hit = ratio_test(rows, &y, &d, &tight)
+        let hit = ratio_test(rows, &y, &d, &tight, None)
             .map(|h| (h, d.clone()))
-            .or_else(|| ratio_test(rows, &y, &neg, &tight).map(|h| (h, neg.clone())));
+            .or_else(|| ratio_test(rows, &y, &neg, &tight, None).map(|h| (h, neg.clone())));
         let Some(((k, t), d)) = hit else {
             return Err(PolytopeError::Unbounded);
         };
@@ -683,12 +695,19 @@ fn cone_edges(rows: &Rows, act: &[usize]) -> Result<Vec<Edge>> {
 /// The far end of an edge from y: the point x0 + t·d on the edge's line, and the rows (the
 /// edge's basis and the entering row) whose basic solution is that vertex; None if the edge's
 /// line misses the set.
-fn walk(rows: &Rows, y: &[Dd], e: &Edge) -> Result<Option<(Vec<Dd>, Vec<usize>)>> {
+///
+/// `slack_at_y`: the f64 slacks at y, shared by the edges that start at y itself.
+fn walk(
+    rows: &Rows,
+    y: &[Dd],
+    e: &Edge,
+    slack_at_y: &mut Option<Vec<(f64, f64)>>,
+) -> Result<Option<(Vec<Dd>, Vec<usize>)>> {
     let q = rows.q;
     // the line {aᵢ·x = bᵢ, i ∈ basis} exactly: its direction d and a point x0 on it (y itself
     // when y is a basic solution containing the basis, else the point with dir·x0 = dir·y)
-    let (d, x0) = match &e.exact {
-        Some(d) => (d.clone(), y.to_vec()),
+    let (d, x0, from_y) = match &e.exact {
+        Some(d) => (d.clone(), y.to_vec(), true),
         None => {
             let mut unit = vec![Dd::ZERO; q];
             unit[q - 1] = Dd::from(1.0);
@@ -704,10 +723,15 @@ fn walk(rows: &Rows, y: &[Dd], e: &Edge) -> Result<Option<(Vec<Dd>, Vec<usize>)>
             let Some(x0) = rows.solve(&e.basis, &[&e.dir], &rhs) else {
                 return Ok(None);
             };
-            (d, x0)
+            (d, x0, false)
         }
     };
-    let Some((k, t)) = ratio_test(rows, &x0, &d, &e.basis) else {
+    let shared = if from_y {
+        Some(slack_at_y.get_or_insert_with(|| rows.slacks_f64(y)).as_slice())
+    } else {
+        None
+    };
+    let Some((k, t)) = ratio_test(rows, &x0, &d, &e.basis, shared) else {
         return Err(PolytopeError::Unbounded);
     };
     let mut idx = e.basis.clone();
@@ -718,7 +742,13 @@ fn walk(rows: &Rows, y: &[Dd], e: &Edge) -> Result<Option<(Vec<Dd>, Vec<usize>)>
 
 /// The row that stops x0 + t·d first (t ≥ 0), decided exactly: f64 intervals for every row,
 /// double-double for the rows whose interval reaches the smallest upper bound.
-fn ratio_test(rows: &Rows, x0: &[Dd], d: &[Dd], skip: &[usize]) -> Option<(usize, Dd)> {
+fn ratio_test(
+    rows: &Rows,
+    x0: &[Dd],
+    d: &[Dd],
+    skip: &[usize],
+    slack_at_x0: Option<&[(f64, f64)]>,
+) -> Option<(usize, Dd)> {
     let xf: Vec<f64> = x0.iter().map(|v| v.hi).collect();
     let df: Vec<f64> = d.iter().map(|v| v.hi).collect();
     let dnorm = norm(&df);
@@ -736,9 +766,10 @@ fn ratio_test(rows: &Rows, x0: &[Dd], d: &[Dd], skip: &[usize]) -> Option<(usize
         if rd < -erd {
             continue; // moving away from the row
         }
-        let (ax, es) = rows.dot_f64(i, &xf);
-        let s = rows.b[i] - ax;
-        let es = es + rows.gamma * rows.b[i].abs();
+        let (s, es) = match slack_at_x0 {
+            Some(sl) => sl[i],
+            None => rows.slack_f64(i, &xf),
+        };
         if rd > erd && s - es > 0.0 {
             let lo = (s - es) / (rd + erd) * lo_f;
             let hi = (s + es) / (rd - erd) * hi_f;

@@ -26,11 +26,13 @@ fn round_trips(x: f64, digits: usize) -> bool {
         .is_ok_and(|y| y == x)
 }
 
-/// Every number of the rows has at most [`ROUNDED_DIGITS`] significant digits, and at least
-/// half of the nonzero ones have more than [`NICE_DIGITS`].
+/// Every number of the row normals has at most [`ROUNDED_DIGITS`] significant digits, and at
+/// least half of the nonzero ones have more than [`NICE_DIGITS`]. The offsets are not looked
+/// at: rounded normals alone split the degenerate vertices (a Pontryagin difference computes
+/// its offsets, b − h_W(a), and keeps the user's rounded normals).
 pub(super) fn looks_rounded(h: &HRep) -> bool {
     let (mut nonzero, mut long) = (0usize, 0usize);
-    for &x in h.a.iter().chain(h.b.iter()) {
+    for &x in h.a.iter() {
         if x == 0.0 {
             continue;
         }
