@@ -120,17 +120,30 @@ pub fn condense(
     // cost
     let mut h = DMatrix::zeros(nz, nz);
     let mut g = DVector::zeros(nz);
+    // Σₖ Sₖᵀ 2Q Sₖ as one product MᵀM, M stacking the rows √(2qᵣ)·Sₖ[r, :] of the weighted
+    // states (q ≥ 0 is validated; zero weights drop out): one large product instead of hp
+    // small ones, which dominated the condensing time
+    let weighted: Vec<(usize, f64)> = (0..6)
+        .filter(|&r| st.q[r] > 0.0)
+        .map(|r| (r, (2.0 * st.q[r]).sqrt()))
+        .collect();
+    let mut stacked = DMatrix::zeros(weighted.len() * hp.saturating_sub(1), nz);
+    let mut rho = DVector::zeros(stacked.nrows());
     for k in 1..hp {
         let w = width[k];
-        let sk = sens[k].columns(0, w);
-        let mut qs = sk.clone_owned();
-        for r in 0..6 {
-            qs.row_mut(r).scale_mut(2.0 * st.q[r]);
+        for (c, &(r, sq)) in weighted.iter().enumerate() {
+            let row = (k - 1) * weighted.len() + c;
+            for q in 0..w {
+                stacked[(row, q)] = sq * sens[k][(r, q)];
+            }
+            rho[row] = sq * (affine[k][r] - reference[r]);
         }
-        h.view_mut((0, 0), (w, w)).gemm_tr(1.0, &sk, &qs, 1.0);
-        let resid = DVector::from_fn(6, |r, _| affine[k][r] - reference[r]);
-        g.rows_mut(0, w).gemv_tr(1.0, &qs, &resid, 1.0);
     }
+    // gemm on the explicit transpose: nalgebra's gemm_tr forms one dot product per entry,
+    // while gemm goes through the blocked kernel
+    let stacked_t = stacked.transpose();
+    h.gemm(1.0, &stacked_t, &stacked, 1.0);
+    g.gemv_tr(1.0, &stacked, &rho, 1.0);
     for ck in &counts {
         for i in 0..3 {
             for (j1, &c1) in ck.iter().enumerate() {

@@ -64,6 +64,13 @@ struct State<'a> {
     norms: Vec<f64>,
     /// Row i touches only variables 0..support[i].
     support: Vec<usize>,
+    /// The nonzeros of the sparse rows (bounds, rate and input rows: one or a few entries
+    /// each, against a support of up to n), as (start, end) into `nz_idx`/`nz_val`; `None` for
+    /// the rows read densely. The most-violated scan reads every row at every step, so this
+    /// is where sparsity pays.
+    sparse: Vec<Option<(usize, usize)>>,
+    nz_idx: Vec<usize>,
+    nz_val: Vec<f64>,
     chol: nalgebra::Cholesky<f64, nalgebra::Dyn>,
     /// L⁻ᵀ, the factor J of the unconstrained start.
     j0: DMatrix<f64>,
@@ -78,6 +85,8 @@ struct State<'a> {
     z: DVector<f64>,
     rr: Vec<f64>,
     iterations: u32,
+    /// Where the next most-violated scan starts.
+    price_from: usize,
 }
 
 /// What one attempt to make a row active did.
@@ -107,11 +116,31 @@ impl<'a> State<'a> {
             return None;
         }
         let norms = (0..d.len()).map(|i| ct.column(i).norm()).collect();
+        let (mut sparse, mut nz_idx, mut nz_val) = (Vec::with_capacity(d.len()), vec![], vec![]);
+        for (i, &len) in support.iter().enumerate() {
+            let col = ct.column(i);
+            let nnz = col.rows(0, len).iter().filter(|v| **v != 0.0).count();
+            if nnz * SPARSE_RATIO <= len {
+                let start = nz_idx.len();
+                for (k, &v) in col.rows(0, len).iter().enumerate() {
+                    if v != 0.0 {
+                        nz_idx.push(k);
+                        nz_val.push(v);
+                    }
+                }
+                sparse.push(Some((start, nz_idx.len())));
+            } else {
+                sparse.push(None);
+            }
+        }
         let mut s = Self {
             ct,
             d,
             norms,
             support,
+            sparse,
+            nz_idx,
+            nz_val,
             chol,
             j0,
             g,
@@ -125,6 +154,7 @@ impl<'a> State<'a> {
             z: DVector::zeros(n),
             rr: vec![0.0; n],
             iterations: 0,
+            price_from: 0,
         };
         s.reset();
         Some(s)
@@ -146,13 +176,26 @@ impl<'a> State<'a> {
     /// n_p = −c_p); returns ‖d₂‖ > 0 (whether z moves row p at all).
     fn directions(&mut self, p: usize) -> bool {
         let (n, q) = (self.x.len(), self.active.len());
-        let len = self.support[p];
-        self.dvec.gemv_tr(
-            -1.0,
-            &self.j.rows(0, len),
-            &self.ct.column(p).rows(0, len),
-            0.0,
-        );
+        match self.sparse[p] {
+            Some((a, b)) => {
+                self.dvec.fill(0.0);
+                for k in a..b {
+                    let (row, v) = (self.nz_idx[k], self.nz_val[k]);
+                    for c in 0..n {
+                        self.dvec[c] -= v * self.j[(row, c)];
+                    }
+                }
+            }
+            None => {
+                let len = self.support[p];
+                self.dvec.gemv_tr(
+                    -1.0,
+                    &self.j.rows(0, len),
+                    &self.ct.column(p).rows(0, len),
+                    0.0,
+                );
+            }
+        }
         self.z.fill(0.0);
         for c in q..n {
             self.z.axpy(self.dvec[c], &self.j.column(c), 1.0);
@@ -175,8 +218,13 @@ impl<'a> State<'a> {
 
     /// c_pᵀv over the row's support.
     fn row_dot(&self, p: usize, v: &DVector<f64>) -> f64 {
-        let len = self.support[p];
-        self.ct.column(p).rows(0, len).dot(&v.rows(0, len))
+        match self.sparse[p] {
+            Some((a, b)) => (a..b).map(|k| self.nz_val[k] * v[self.nz_idx[k]]).sum(),
+            None => {
+                let len = self.support[p];
+                self.ct.column(p).rows(0, len).dot(&v.rows(0, len))
+            }
+        }
     }
 
     fn push_active(&mut self, p: usize, up: f64) {
@@ -258,25 +306,40 @@ impl<'a> State<'a> {
         }
     }
 
-    /// The most violated inactive row (violation over its norm), if any.
-    fn most_violated(&self) -> Option<usize> {
+    /// The most violated inactive row (violation over its norm) of the first window of rows
+    /// that has one, the windows taken cyclically from where the last choice was found
+    /// (partial pricing); None when no row is violated.
+    fn most_violated(&mut self) -> Option<usize> {
+        let m = self.d.len();
         let xn = self.x.norm();
-        let mut p = None;
-        let mut worst = 0.0;
-        for i in 0..self.d.len() {
-            if self.is_active[i] || self.norms[i] == 0.0 {
-                continue;
-            }
-            let v = self.row_dot(i, &self.x) - self.d[i];
-            if v > FEAS_TOL * (1.0 + self.d[i].abs() + self.norms[i] * xn) {
-                let scaled = v / self.norms[i];
-                if scaled > worst {
-                    worst = scaled;
-                    p = Some(i);
+        let window = PRICING_WINDOW.max(m / 8);
+        let mut start = self.price_from.min(m);
+        let mut scanned = 0;
+        while scanned < m {
+            let len = window.min(m - scanned);
+            let (mut p, mut worst) = (None, 0.0);
+            for off in 0..len {
+                let i = (start + off) % m;
+                if self.is_active[i] || self.norms[i] == 0.0 {
+                    continue;
+                }
+                let v = self.row_dot(i, &self.x) - self.d[i];
+                if v > FEAS_TOL * (1.0 + self.d[i].abs() + self.norms[i] * xn) {
+                    let scaled = v / self.norms[i];
+                    if scaled > worst {
+                        worst = scaled;
+                        p = Some(i);
+                    }
                 }
             }
+            scanned += len;
+            start = (start + len) % m;
+            if p.is_some() {
+                self.price_from = start;
+                return p;
+            }
         }
-        p
+        None
     }
 
     /// Start from the rows `guess` (a previous active set): make them hold with equality; drop
@@ -415,6 +478,12 @@ pub fn kkt_residuals(
         complementarity,
     }
 }
+
+/// The fewest rows a partial-pricing window holds (an eighth of the rows when that is more).
+const PRICING_WINDOW: usize = 64;
+
+/// A row is read through its nonzeros when it has at most 1/SPARSE_RATIO of its support.
+const SPARSE_RATIO: usize = 4;
 
 /// Rounds of dropping negative multipliers in a warm start before it gives up.
 const WARM_ROUNDS: usize = 4;

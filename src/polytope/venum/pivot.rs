@@ -727,7 +727,11 @@ fn walk(
         }
     };
     let shared = if from_y {
-        Some(slack_at_y.get_or_insert_with(|| rows.slacks_f64(y)).as_slice())
+        Some(
+            slack_at_y
+                .get_or_insert_with(|| rows.slacks_f64(y))
+                .as_slice(),
+        )
     } else {
         None
     };
