@@ -13,7 +13,12 @@
 //! at the exact optimum, not within a tolerance of it — after a number of steps close to
 //! the number of constraints active there. The factorisation it carries is J = L⁻ᵀQ with
 //! H = LLᵀ and JᵀN_A = [R; 0] (N_A the active normals), updated by Givens rotations when a
-//! constraint enters or leaves: O(n²) per change, plus O(mn) to find the most violated row.
+//! constraint enters or leaves: O(n²) per change, plus the search for the row to add. That
+//! search is partial pricing: the most violated row of the first window of rows (an eighth of
+//! them, at least 64, taken cyclically) that has a violated one, rather than of all m rows.
+//! The method is the same for any choice of violated row; the most violated overall saves a
+//! few steps, but on the obstacle QPs at Hp = 32 the full O(mn) scan at every step cost more
+//! than those steps (measured: 2.86 → 2.03 ms per converged SQP solve).
 //!
 //! For the MPC's condensed QP (25 variables, about 370 rows at Hp = 16) only a dozen or two
 //! rows are active at the optimum, so a solve costs a few dozen such steps — far less than
@@ -64,13 +69,6 @@ struct State<'a> {
     norms: Vec<f64>,
     /// Row i touches only variables 0..support[i].
     support: Vec<usize>,
-    /// The nonzeros of the sparse rows (bounds, rate and input rows: one or a few entries
-    /// each, against a support of up to n), as (start, end) into `nz_idx`/`nz_val`; `None` for
-    /// the rows read densely. The most-violated scan reads every row at every step, so this
-    /// is where sparsity pays.
-    sparse: Vec<Option<(usize, usize)>>,
-    nz_idx: Vec<usize>,
-    nz_val: Vec<f64>,
     chol: nalgebra::Cholesky<f64, nalgebra::Dyn>,
     /// L⁻ᵀ, the factor J of the unconstrained start.
     j0: DMatrix<f64>,
@@ -116,31 +114,11 @@ impl<'a> State<'a> {
             return None;
         }
         let norms = (0..d.len()).map(|i| ct.column(i).norm()).collect();
-        let (mut sparse, mut nz_idx, mut nz_val) = (Vec::with_capacity(d.len()), vec![], vec![]);
-        for (i, &len) in support.iter().enumerate() {
-            let col = ct.column(i);
-            let nnz = col.rows(0, len).iter().filter(|v| **v != 0.0).count();
-            if nnz * SPARSE_RATIO <= len {
-                let start = nz_idx.len();
-                for (k, &v) in col.rows(0, len).iter().enumerate() {
-                    if v != 0.0 {
-                        nz_idx.push(k);
-                        nz_val.push(v);
-                    }
-                }
-                sparse.push(Some((start, nz_idx.len())));
-            } else {
-                sparse.push(None);
-            }
-        }
         let mut s = Self {
             ct,
             d,
             norms,
             support,
-            sparse,
-            nz_idx,
-            nz_val,
             chol,
             j0,
             g,
@@ -176,26 +154,13 @@ impl<'a> State<'a> {
     /// n_p = −c_p); returns ‖d₂‖ > 0 (whether z moves row p at all).
     fn directions(&mut self, p: usize) -> bool {
         let (n, q) = (self.x.len(), self.active.len());
-        match self.sparse[p] {
-            Some((a, b)) => {
-                self.dvec.fill(0.0);
-                for k in a..b {
-                    let (row, v) = (self.nz_idx[k], self.nz_val[k]);
-                    for c in 0..n {
-                        self.dvec[c] -= v * self.j[(row, c)];
-                    }
-                }
-            }
-            None => {
-                let len = self.support[p];
-                self.dvec.gemv_tr(
-                    -1.0,
-                    &self.j.rows(0, len),
-                    &self.ct.column(p).rows(0, len),
-                    0.0,
-                );
-            }
-        }
+        let len = self.support[p];
+        self.dvec.gemv_tr(
+            -1.0,
+            &self.j.rows(0, len),
+            &self.ct.column(p).rows(0, len),
+            0.0,
+        );
         self.z.fill(0.0);
         for c in q..n {
             self.z.axpy(self.dvec[c], &self.j.column(c), 1.0);
@@ -218,13 +183,8 @@ impl<'a> State<'a> {
 
     /// c_pᵀv over the row's support.
     fn row_dot(&self, p: usize, v: &DVector<f64>) -> f64 {
-        match self.sparse[p] {
-            Some((a, b)) => (a..b).map(|k| self.nz_val[k] * v[self.nz_idx[k]]).sum(),
-            None => {
-                let len = self.support[p];
-                self.ct.column(p).rows(0, len).dot(&v.rows(0, len))
-            }
-        }
+        let len = self.support[p];
+        self.ct.column(p).rows(0, len).dot(&v.rows(0, len))
     }
 
     fn push_active(&mut self, p: usize, up: f64) {
@@ -481,9 +441,6 @@ pub fn kkt_residuals(
 
 /// The fewest rows a partial-pricing window holds (an eighth of the rows when that is more).
 const PRICING_WINDOW: usize = 64;
-
-/// A row is read through its nonzeros when it has at most 1/SPARSE_RATIO of its support.
-const SPARSE_RATIO: usize = 4;
 
 /// Rounds of dropping negative multipliers in a warm start before it gives up.
 const WARM_ROUNDS: usize = 4;
