@@ -109,10 +109,7 @@ impl<'a> State<'a> {
             None => vec![n; d.len()],
         };
         let chol = h.clone().cholesky()?;
-        let mut j0 = DMatrix::identity(n, n);
-        if !chol.l().transpose().solve_upper_triangular_mut(&mut j0) {
-            return None;
-        }
+        let j0 = inverse_transpose_lower(&chol.l())?;
         let norms = (0..d.len()).map(|i| ct.column(i).norm()).collect();
         let mut s = Self {
             ct,
@@ -495,6 +492,34 @@ pub fn solve_from(
     }
 }
 
+/// L⁻ᵀ for a lower-triangular L with a nonzero diagonal, by forward substitution on the
+/// columns of the identity, skipping the zeros above each column's diagonal: n³/6 flops,
+/// against n³/2 for a general triangular solve with n right-hand sides.
+fn inverse_transpose_lower(l: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let n = l.nrows();
+    // column j of L⁻¹ is row j of L⁻ᵀ; it is built in a contiguous buffer
+    let mut inv = DMatrix::zeros(n, n);
+    let mut x = vec![0.0; n];
+    for j in 0..n {
+        let djj = l[(j, j)];
+        if djj == 0.0 || !djj.is_finite() {
+            return None;
+        }
+        x[j] = 1.0 / djj;
+        for i in j + 1..n {
+            let mut s = 0.0;
+            for k in j..i {
+                s += l[(i, k)] * x[k];
+            }
+            x[i] = -s / l[(i, i)];
+        }
+        for i in j..n {
+            inv[(j, i)] = x[i];
+        }
+    }
+    Some(inv)
+}
+
 /// Givens rotation (c, s) with c·a + s·b = hypot(a, b), −s·a + c·b = 0.
 fn givens(a: f64, b: f64) -> (f64, f64, f64) {
     // no overflow is possible at the magnitudes of a QP's factors; sqrt is 3× faster than hypot
@@ -562,6 +587,26 @@ fn drop_constraint(j: &mut DMatrix<f64>, r: &mut DMatrix<f64>, l: usize, q: usiz
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_inverse_transpose_of_a_lower_triangle() {
+        let n = 7;
+        let l = DMatrix::from_fn(n, n, |i, j| {
+            if i < j {
+                0.0
+            } else if i == j {
+                1.0 + i as f64
+            } else {
+                ((3 * i + 5 * j) % 7) as f64 - 3.0
+            }
+        });
+        let j0 = inverse_transpose_lower(&l).unwrap();
+        let eye = &j0 * l.transpose();
+        assert!((eye - DMatrix::<f64>::identity(n, n)).amax() < 1e-12);
+        let mut singular = l.clone();
+        singular[(3, 3)] = 0.0;
+        assert!(inverse_transpose_lower(&singular).is_none());
+    }
 
     /// KKT conditions of the ≤ form: Hx + g + Σ u_i c_i = 0, u ≥ 0, feasibility, and
     /// complementarity on the active rows.
