@@ -38,9 +38,15 @@
 //! **Cost.** Every decision is first taken in f64 with a rigorous error bound (a dot product
 //! of q terms is within (q + 3)·ε·(|bᵢ| + Σ|aᵢⱼxⱼ|) of its exact value); only the rows the
 //! bound cannot decide, the near-ties of a ratio test and the near-active rows, are
-//! evaluated in double-double. Each vertex costs O(q·m) f64 operations per edge and a few
-//! q × q double-double solves, against the polar hull's near-linear time, which is why the
-//! walk is the fallback and not the first choice.
+//! evaluated in double-double. Each vertex costs O(q·m) f64 operations per edge (the f64
+//! slacks at the vertex are computed once and shared by its edges) and one q × q
+//! double-double factorisation for its exact basic solution. A far end that is already known
+//! is recognised from the point x0 + t·d before that factorisation (half the walks end so,
+//! since every edge is walked from both ends). At a simple vertex reached from a simple one,
+//! the edge directions come from the neighbour's by the simplex method's pivot update in
+//! O(q²), with a fresh factorisation at least every [`PIVOTS_PER_FACTORISATION`] pivots,
+//! and the edge back is not walked. The polar hull is near-linear in f64 and still faster,
+//! which is why the walk comes first only for visibly rounded rows (`super::rounded`).
 
 use super::canonical_inner;
 use super::dd::Dd;
@@ -66,6 +72,10 @@ const PARALLEL_DD: f64 = 1e-24;
 /// tight along it.
 const RAY_TIGHT: f64 = 1e-11;
 
+/// From this many rows on, the walk forms A·V with the blocked matrix product (measured:
+/// slower than the per-row loops on the rounded fixtures' 15–200 rows, faster on 3673).
+const BLOCKED_ROWS: usize = 256;
+
 /// The walk stops with [`PolytopeError::TooLarge`] beyond this many vertices.
 pub const MAX_PIVOT_VERTICES: usize = 2_000_000;
 
@@ -73,6 +83,12 @@ pub const MAX_PIVOT_VERTICES: usize = 2_000_000;
 pub(super) struct Rows {
     q: usize,
     a: Vec<f64>,
+    /// The rows as a column-major m × q matrix: A·v for all rows at once goes through the
+    /// blocked matrix kernels, which the per-row loops of a walk with thousands of rows spent
+    /// most of their time without.
+    a_cm: DMatrix<f64>,
+    /// ‖aᵢ‖₁ of every row.
+    l1: Vec<f64>,
     b: Vec<f64>,
     norm: Vec<f64>,
     /// Absolute slack tolerance per row: `PIVOT_ACTIVE_TOL · ‖aᵢ‖ · scale`.
@@ -97,9 +113,17 @@ impl Rows {
             .map(|r| r.iter().map(|x| x * x).sum::<f64>().sqrt())
             .collect();
         let tol = norm.iter().map(|n| PIVOT_ACTIVE_TOL * n * scale).collect();
+        let m = b.len();
+        let a_cm = DMatrix::from_row_slice(m, q, &a);
+        let l1 = a
+            .chunks_exact(q)
+            .map(|r| r.iter().map(|x| x.abs()).sum())
+            .collect();
         Self {
             q,
             a,
+            a_cm,
+            l1,
             b,
             norm,
             tol,
@@ -140,15 +164,36 @@ impl Rows {
         let (ax, es) = self.dot_f64(i, xf);
         (self.b[i] - ax, es + self.gamma * self.b[i].abs())
     }
+    /// A·V in f64 for the columns of V (q × k), with error bounds gamma·‖aᵢ‖₁·‖vⱼ‖_∞: any
+    /// summation order (the kernels' blocking, fused multiply-adds) is within
+    /// γ_q = q·u/(1 − q·u) of Σ|aᵢₖvₖ| ≤ ‖aᵢ‖₁‖v‖_∞, and gamma is more than twice γ_q. The
+    /// looser bound (against |A|·|V|) costs a second product nothing, and only decides which
+    /// rows, already within rounding of zero, are looked at exactly.
+    fn products(&self, v: &DMatrix<f64>) -> (DMatrix<f64>, Vec<f64>) {
+        let p = &self.a_cm * v;
+        let vmax = v.column_iter().map(|c| c.amax() * self.gamma).collect();
+        (p, vmax)
+    }
     /// [`Rows::slack_f64`] of every row at x.
     fn slacks_f64(&self, x: &[Dd]) -> Vec<(f64, f64)> {
-        let xf: Vec<f64> = x.iter().map(|v| v.hi).collect();
-        (0..self.len()).map(|i| self.slack_f64(i, &xf)).collect()
+        if self.len() < BLOCKED_ROWS {
+            let xf: Vec<f64> = x.iter().map(|v| v.hi).collect();
+            return (0..self.len()).map(|i| self.slack_f64(i, &xf)).collect();
+        }
+        let xf = DMatrix::from_iterator(self.q, 1, x.iter().map(|v| v.hi));
+        let (ax, g) = self.products(&xf);
+        (0..self.len())
+            .map(|i| {
+                (
+                    self.b[i] - ax[i],
+                    g[0] * self.l1[i] + self.gamma * self.b[i].abs(),
+                )
+            })
+            .collect()
     }
-    fn standing(&self, i: usize, x: &[Dd], xf: &[f64]) -> Standing {
-        let (ax, e) = self.dot_f64(i, xf);
-        let s = self.b[i] - ax;
-        let e = e + self.gamma * self.b[i].abs();
+    /// The active rows at x, or None if x violates a row.
+    /// Row i at x, from its f64 slack s (error bound e) and, when that cannot decide, exactly.
+    fn standing(&self, i: usize, x: &[Dd], s: f64, e: f64) -> Standing {
         let tol = self.tol[i];
         if s - e > tol {
             return Standing::Inactive;
@@ -167,10 +212,10 @@ impl Rows {
     }
     /// The active rows at x, or None if x violates a row.
     fn active_if_feasible(&self, x: &[Dd]) -> Option<Vec<usize>> {
-        let xf: Vec<f64> = x.iter().map(|v| v.hi).collect();
+        let slacks = self.slacks_f64(x);
         let mut act = Vec::new();
-        for i in 0..self.len() {
-            match self.standing(i, x, &xf) {
+        for (i, &(s, e)) in slacks.iter().enumerate() {
+            match self.standing(i, x, s, e) {
                 Standing::Inactive => {}
                 Standing::Active => act.push(i),
                 Standing::Violated => return None,
@@ -306,13 +351,26 @@ pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> 
         let simple = active[v].len() == rows.q
             && edges.len() == rows.q
             && edges.iter().all(|e| e.exact.is_some());
+        // A·d for every exact direction at once (one blocked product instead of a row loop
+        // per edge)
+        // (below a few hundred rows, the per-row loops of the ratio test are faster)
+        let exact: Vec<usize> = (0..edges.len())
+            .filter(|&j| edges[j].exact.is_some() && rows.len() >= BLOCKED_ROWS)
+            .collect();
+        let dirs = DMatrix::from_fn(rows.q, exact.len(), |i, c| {
+            edges[exact[c]].exact.as_ref().expect("exact")[i].hi
+        });
+        let (along, along_err) = rows.products(&dirs);
+        let m = rows.len();
         for (j, edge) in edges.iter().enumerate() {
             let mut basis = edge.basis.clone();
             basis.sort_unstable();
             if back.as_ref() == Some(&basis) {
                 continue;
             }
-            let Some((ahead, idx)) = walk(rows, &verts[v], edge, &mut slack_at_v)? else {
+            let col = exact.iter().position(|&c| c == j);
+            let pre = col.map(|c| (&along.as_slice()[c * m..(c + 1) * m], along_err[c]));
+            let Some((ahead, idx)) = walk(rows, &verts[v], edge, &mut slack_at_v, pre)? else {
                 continue;
             };
             // every other edge is walked from both ends, so about half the walks reach a known
@@ -393,9 +451,9 @@ fn first_vertex(rows: &Rows, c: &[f64]) -> Result<Vec<Dd>> {
             ));
         };
         let neg: Vec<Dd> = d.iter().map(|x| -*x).collect();
-        let hit = ratio_test(rows, &y, &d, &tight, None)
+        let hit = ratio_test(rows, &y, &d, &tight, None, None)
             .map(|h| (h, d.clone()))
-            .or_else(|| ratio_test(rows, &y, &neg, &tight, None).map(|h| (h, neg.clone())));
+            .or_else(|| ratio_test(rows, &y, &neg, &tight, None, None).map(|h| (h, neg.clone())));
         let Some(((k, t), d)) = hit else {
             return Err(PolytopeError::Unbounded);
         };
@@ -702,6 +760,7 @@ fn walk(
     y: &[Dd],
     e: &Edge,
     slack_at_y: &mut Option<Vec<(f64, f64)>>,
+    along: Option<(&[f64], f64)>,
 ) -> Result<Option<(Vec<Dd>, Vec<usize>)>> {
     let q = rows.q;
     // the line {aᵢ·x = bᵢ, i ∈ basis} exactly: its direction d and a point x0 on it (y itself
@@ -735,7 +794,8 @@ fn walk(
     } else {
         None
     };
-    let Some((k, t)) = ratio_test(rows, &x0, &d, &e.basis, shared) else {
+    let along = along.filter(|_| from_y);
+    let Some((k, t)) = ratio_test(rows, &x0, &d, &e.basis, shared, along) else {
         return Err(PolytopeError::Unbounded);
     };
     let mut idx = e.basis.clone();
@@ -752,6 +812,7 @@ fn ratio_test(
     d: &[Dd],
     skip: &[usize],
     slack_at_x0: Option<&[(f64, f64)]>,
+    along_d: Option<(&[f64], f64)>,
 ) -> Option<(usize, Dd)> {
     let xf: Vec<f64> = x0.iter().map(|v| v.hi).collect();
     let df: Vec<f64> = d.iter().map(|v| v.hi).collect();
@@ -761,11 +822,15 @@ fn ratio_test(
     // (row, lower bound, upper bound) of t for the rows that may stop the move
     let mut cands: Vec<(usize, f64, f64)> = Vec::new();
     let mut upper = f64::INFINITY;
+    // a row whose lower bound of t certainly exceeds the smallest upper bound so far cannot
+    // stop the move; the test multiplies instead of dividing (most rows end there), with a
+    // margin of 8ε for the products' rounding
+    let widen = 1.0 + 8.0 * f64::EPSILON;
     for i in 0..rows.len() {
-        if skip.contains(&i) {
-            continue;
-        }
-        let (rd, erd) = rows.dot_f64(i, &df);
+        let (rd, erd) = match along_d {
+            Some((p, g)) => (p[i], g * rows.l1[i]),
+            None => rows.dot_f64(i, &df),
+        };
         // representation error of d (|d.lo| ≤ ε|d.hi|) is inside the margin of gamma
         if rd < -erd {
             continue; // moving away from the row
@@ -775,13 +840,19 @@ fn ratio_test(
             None => rows.slack_f64(i, &xf),
         };
         if rd > erd && s - es > 0.0 {
+            if (s - es) * lo_f > upper * (rd + erd) * widen {
+                continue;
+            }
+            if skip.contains(&i) {
+                continue;
+            }
             let lo = (s - es) / (rd + erd) * lo_f;
             let hi = (s + es) / (rd - erd) * hi_f;
             if lo <= upper {
                 upper = upper.min(hi);
                 cands.push((i, lo, hi));
             }
-        } else {
+        } else if !skip.contains(&i) {
             // sign of aᵢ·d or of the slack undecided in f64: always looked at exactly
             cands.push((i, f64::NEG_INFINITY, f64::INFINITY));
         }
