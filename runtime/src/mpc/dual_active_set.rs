@@ -151,13 +151,7 @@ impl<'a> State<'a> {
     /// n_p = −c_p); returns ‖d₂‖ > 0 (whether z moves row p at all).
     fn directions(&mut self, p: usize) -> bool {
         let (n, q) = (self.x.len(), self.active.len());
-        let len = self.support[p];
-        self.dvec.gemv_tr(
-            -1.0,
-            &self.j.rows(0, len),
-            &self.ct.column(p).rows(0, len),
-            0.0,
-        );
+        self.normal_in_j(p);
         self.z.fill(0.0);
         for c in q..n {
             self.z.axpy(self.dvec[c], &self.j.column(c), 1.0);
@@ -171,6 +165,31 @@ impl<'a> State<'a> {
         }
         // ‖d₂‖² = zᵀn_p: the part of the normal outside the active span, in H's metric
         self.dvec.rows(q, n - q).norm() > DEPENDENCE_TOL * self.dvec.norm()
+    }
+
+    /// d = Jᵀn_p (n_p = −c_p) into `dvec`.
+    fn normal_in_j(&mut self, p: usize) {
+        let len = self.support[p];
+        self.dvec.gemv_tr(
+            -1.0,
+            &self.j.rows(0, len),
+            &self.ct.column(p).rows(0, len),
+            0.0,
+        );
+    }
+
+    /// Add row p to the factors only (J and R), leaving x and the multipliers to a
+    /// [`State::refresh`]: what a warm start needs, without the primal and dual directions of
+    /// a step (z = J₂d₂, r = R⁻¹d₁) that it would discard.
+    fn factor_in(&mut self, p: usize) -> Added {
+        self.iterations += 1;
+        self.normal_in_j(p);
+        let (n, q) = (self.x.len(), self.active.len());
+        if self.dvec.rows(q, n - q).norm() <= DEPENDENCE_TOL * self.dvec.norm() {
+            return Added::Dependent;
+        }
+        self.push_active(p, 0.0);
+        Added::Yes
     }
 
     /// s_p = d_p − c_pᵀx (negative: violated).
@@ -198,23 +217,6 @@ impl<'a> State<'a> {
         drop_constraint(&mut self.j, &mut self.r, l, q);
         self.active.remove(l);
         self.u.remove(l);
-    }
-
-    /// Make row p hold with equality, moving x along z by whatever step that takes (either
-    /// sign) — the way the method adds equality rows. Multipliers may turn negative.
-    fn force(&mut self, p: usize) -> Added {
-        self.iterations += 1;
-        if !self.directions(p) {
-            return Added::Dependent;
-        }
-        let zn = -self.row_dot(p, &self.z);
-        let t = -self.slack(p) / zn;
-        self.x.axpy(t, &self.z, 1.0);
-        for (k, uk) in self.u.iter_mut().enumerate() {
-            *uk -= t * self.rr[k];
-        }
-        self.push_active(p, t);
-        Added::Yes
     }
 
     /// The method's step for a violated row p: full steps that make it active, partial steps
@@ -312,15 +314,15 @@ impl<'a> State<'a> {
             self.reset();
             for &p in &set {
                 if !self.is_active[p] && self.norms[p] > 0.0 {
-                    let _ = self.force(p);
+                    let _ = self.factor_in(p);
                 }
             }
+            self.refresh();
             let negative: Vec<usize> = (0..self.active.len())
                 .filter(|&k| self.u[k] < 0.0)
                 .map(|k| self.active[k])
                 .collect();
             if negative.is_empty() {
-                self.refresh();
                 return;
             }
             set = self
@@ -336,9 +338,11 @@ impl<'a> State<'a> {
     /// Recompute x and the multipliers of the current active set from the factors alone.
     /// With x = Jy the problem becomes min ½‖y‖² + (Jᵀg)ᵀy s.t. Rᵀy₁ = b_A (b_i = −d_i in the
     /// ≥ form), so y₁ = R⁻ᵀb_A, y₂ = −(Jᵀg)₂ and u = R⁻¹(y₁ + (Jᵀg)₁). The steps that built
-    /// the state accumulate rounding in proportion to their lengths — a warm start's forced
-    /// steps from the unconstrained minimum can be long (ε sits at −λ/ρ there) — while J and R
-    /// come from orthogonal rotations and stay accurate.
+    /// the state accumulate rounding in proportion to their lengths, while J and R come from
+    /// orthogonal rotations and stay accurate. A warm start builds only J and R
+    /// ([`State::factor_in`]) and takes x and u from here: stepping to each guessed row from
+    /// the unconstrained minimum, as it once did, made long steps (ε sits at −λ/ρ there) and
+    /// computed directions it then discarded.
     fn refresh(&mut self) {
         let (n, q) = (self.x.len(), self.active.len());
         let jg = self.j.tr_mul(self.g);
