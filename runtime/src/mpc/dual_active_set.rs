@@ -110,7 +110,10 @@ impl<'a> State<'a> {
         };
         let chol = h.clone().cholesky()?;
         let j0 = inverse_transpose_lower(&chol.l())?;
-        let norms = (0..d.len()).map(|i| ct.column(i).norm()).collect();
+        // rows are zero beyond their support (the caller's promise), so the norms skip it too
+        let norms = (0..d.len())
+            .map(|i| ct.column(i).rows(0, support[i]).norm())
+            .collect();
         let mut s = Self {
             ct,
             d,
