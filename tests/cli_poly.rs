@@ -264,3 +264,67 @@ fn bad_input_gives_one_line_and_no_output() {
         0
     );
 }
+
+/// `poly convert --simplify TOL`: the JSON line, the points inside the rows, and a refused
+/// tolerance giving one line, a non-zero exit and no output file.
+#[test]
+fn simplify_prints_its_guarantee_and_refuses_a_tolerance_it_cannot_meet() {
+    let d = dir("simplify");
+    // an octagon's rows printed with 9 digits: the rounded rows' exact polygon is the octagon
+    let c = 0.707106781;
+    let rows = format!(
+        r#"{{"format": "tubesynth-polytope", "version": 1, "dim": 2, "v": null,
+  "h": {{"a": [[1, 0], [{c}, {c}], [0, 1], [-{c}, {c}], [-1, 0], [-{c}, -{c}], [0, -1], [{c}, -{c}]],
+         "b": [1, 1, 1, 1, 1, 1, 1, 1]}}}}"#
+    );
+    let input = write(&d, "octagon.json", &rows);
+    let out = d.join("few.json");
+    let (ok, stdout, stderr) = run(&[
+        "poly",
+        "convert",
+        "--simplify",
+        "1e-6",
+        s(&input),
+        "-o",
+        s(&out),
+    ]);
+    assert!(ok, "{stderr}");
+    let line: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    assert_eq!(line["met"], true, "{line}");
+    assert_eq!(line["vertices"], 8, "{line}");
+    let distance = line["distance"].as_f64().unwrap();
+    let scale = line["scale"].as_f64().unwrap();
+    assert!(distance >= 0.0 && distance <= 1e-6 * scale, "{line}");
+    let v = read_json(&out)["v"].clone();
+    let points: Vec<Vec<f64>> = serde_json::from_value(v).unwrap();
+    assert_eq!(points.len(), 8);
+    let normals = [
+        (1.0, 0.0),
+        (c, c),
+        (0.0, 1.0),
+        (-c, c),
+        (-1.0, 0.0),
+        (-c, -c),
+        (0.0, -1.0),
+        (c, -c),
+    ];
+    for p in &points {
+        for (a0, a1) in normals {
+            assert!(a0 * p[0] + a1 * p[1] <= 1.0 + 1e-12, "{p:?} outside");
+        }
+    }
+    let refused = d.join("refused.json");
+    let (ok, _, stderr) = run(&[
+        "poly",
+        "convert",
+        "--simplify",
+        "1e-12",
+        s(&input),
+        "-o",
+        s(&refused),
+    ]);
+    assert!(!ok);
+    assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("simplify tolerance 1e-12"), "{stderr}");
+    assert!(!refused.exists());
+}
