@@ -271,7 +271,7 @@ fn bad_input_gives_one_line_and_no_output() {
 fn simplify_prints_its_guarantee_and_refuses_a_tolerance_it_cannot_meet() {
     let d = dir("simplify");
     // an octagon's rows printed with 9 digits: the rounded rows' exact polygon is the octagon
-    let c = 0.707106781;
+    let c = (std::f64::consts::FRAC_1_SQRT_2 * 1e9).round() / 1e9;
     let rows = format!(
         r#"{{"format": "tubesynth-polytope", "version": 1, "dim": 2, "v": null,
   "h": {{"a": [[1, 0], [{c}, {c}], [0, 1], [-{c}, {c}], [-1, 0], [-{c}, -{c}], [0, -1], [{c}, -{c}]],
