@@ -4,7 +4,7 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use nalgebra::{DMatrix, DVector};
 use std::hint::black_box;
-use tubesynth::polytope::{HRep, Polytope};
+use tubesynth::polytope::{simplify, HRep, Polytope, SimplifySettings};
 
 struct Rng(u64);
 impl Rng {
@@ -114,5 +114,57 @@ fn minkowski_and_pontryagin(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, hulls, vertex_enumeration, minkowski_and_pontryagin);
+/// The rows of a 9-digit rounded fixture (`tests/fixtures/rounded/`).
+fn rounded_rows(name: &str) -> HRep {
+    let path = format!("tests/fixtures/rounded/{name}.json");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect("fixture")).expect("json");
+    let a: Vec<Vec<f64>> = serde_json::from_value(v["h"]["a"].clone()).expect("rows");
+    let b: Vec<f64> = serde_json::from_value(v["h"]["b"].clone()).expect("offsets");
+    let n = a[0].len();
+    HRep::new(
+        DMatrix::from_fn(a.len(), n, |i, j| a[i][j]),
+        DVector::from_vec(b),
+    )
+    .expect("an H-set")
+}
+
+/// Rounded rows: the exact walk, and `simplify` at 1e-6 (the peers: `tools/compare_polytope.py
+/// --only rounded` and `tools/compare_simplify.py`).
+fn rounded(c: &mut Criterion) {
+    let mut g = c.benchmark_group("rounded");
+    for name in ["rounded_4d_24pts_4013", "rounded_6d_9pts_6013"] {
+        let h = rounded_rows(name);
+        g.bench_function(BenchmarkId::new("exact", name), |b| {
+            b.iter(|| {
+                black_box(
+                    Polytope::from_hrep(h.clone())
+                        .canonical()
+                        .unwrap()
+                        .vertices
+                        .ncols(),
+                )
+            })
+        });
+        g.bench_function(BenchmarkId::new("simplify_1e-6", name), |b| {
+            b.iter(|| {
+                black_box(
+                    simplify(&h, &SimplifySettings::default())
+                        .unwrap()
+                        .vertices
+                        .ncols(),
+                )
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    hulls,
+    vertex_enumeration,
+    minkowski_and_pontryagin,
+    rounded
+);
 criterion_main!(benches);
