@@ -358,8 +358,40 @@ pub fn quickhull(
         } else {
             std::mem::take(&mut dropped)
         };
+        // A point within the inscribed ball about the points' centroid c is inside every facet
+        // (aᵀq − b ≤ aᵀc − b + ‖a‖‖q − c‖ ≤ ‖a‖(‖q − c‖ − r)), so it cannot be lost and needs
+        // no pass over the facets: the candidates of a hull of points in a ball are mostly its
+        // interior points, and this pass over all facets was 90 % of such a hull.
+        let (centre, radius) = if candidates.len() > 64 {
+            let mut c = vec![0.0; d];
+            for x in w.pts.chunks_exact(d) {
+                for (cj, xj) in c.iter_mut().zip(x) {
+                    *cj += xj / k as f64;
+                }
+            }
+            let mut r = f64::INFINITY;
+            for f in 0..w.alive.len() {
+                if w.alive[f] {
+                    let nf = &w.normals[f * d..(f + 1) * d];
+                    let nn = nf.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    let off = nf.iter().zip(&c).map(|(a, b)| a * b).sum::<f64>() - w.offsets[f];
+                    r = r.min(-off / nn);
+                }
+            }
+            (c, r)
+        } else {
+            (Vec::new(), f64::NEG_INFINITY)
+        };
         for q in candidates {
             let q = q as usize;
+            if radius > 0.0 {
+                let x = &w.pts[q * d..(q + 1) * d];
+                let dq2: f64 = x.iter().zip(&centre).map(|(a, b)| (a - b) * (a - b)).sum();
+                // the margin covers the rounding of these sums, far below the recovery threshold
+                if dq2.sqrt() <= radius * (1.0 - 1e-12) {
+                    continue;
+                }
+            }
             let mut best = (RECOVERY_FACTOR * tol, usize::MAX);
             for f in 0..w.alive.len() {
                 if w.alive[f] {
