@@ -69,20 +69,21 @@ fn hulls(c: &mut Criterion) {
     g.finish();
 }
 
+/// The exact vertex enumeration of an H-set: its vertex count.
+fn vertex_count(h: &HRep) -> usize {
+    Polytope::from_hrep(h.clone())
+        .canonical()
+        .unwrap()
+        .vertices
+        .ncols()
+}
+
 fn vertex_enumeration(c: &mut Criterion) {
     let mut g = c.benchmark_group("vertex_enum_4d");
     for m in [20, 100, 400] {
         let h = tangent_planes(&mut Rng(99 + m as u64), 4, m);
         g.bench_function(BenchmarkId::from_parameter(m), |b| {
-            b.iter(|| {
-                black_box(
-                    Polytope::from_hrep(h.clone())
-                        .canonical()
-                        .unwrap()
-                        .vertices
-                        .ncols(),
-                )
-            })
+            b.iter(|| black_box(vertex_count(&h)))
         });
     }
     g.finish();
@@ -136,15 +137,7 @@ fn rounded(c: &mut Criterion) {
     for name in ["rounded_4d_24pts_4013", "rounded_6d_9pts_6013"] {
         let h = rounded_rows(name);
         g.bench_function(BenchmarkId::new("exact", name), |b| {
-            b.iter(|| {
-                black_box(
-                    Polytope::from_hrep(h.clone())
-                        .canonical()
-                        .unwrap()
-                        .vertices
-                        .ncols(),
-                )
-            })
+            b.iter(|| black_box(vertex_count(&h)))
         });
         g.bench_function(BenchmarkId::new("simplify_1e-6", name), |b| {
             b.iter(|| {

@@ -1,8 +1,27 @@
 //! `simplify`: a small vertex set of a rounded H-form with a guaranteed Hausdorff distance,
 //! checked against the exact vertices (cdd, rational arithmetic) of `tests/fixtures/rounded/`.
 
+mod common;
+
 use nalgebra::{DMatrix, DVector};
+use serde::Deserialize;
 use tubesynth::polytope::{simplify, HRep, Polytope, PolytopeError, SimplifySettings};
+
+#[derive(Deserialize)]
+struct H {
+    a: Vec<Vec<f64>>,
+    b: Vec<f64>,
+}
+
+#[derive(Deserialize)]
+struct Fixture {
+    name: String,
+    dim: usize,
+    h: H,
+    vertices: Vec<Vec<f64>>,
+    n_hull_vertices: usize,
+    scale: f64,
+}
 
 struct Case {
     name: String,
@@ -12,45 +31,28 @@ struct Case {
     scale: f64,
 }
 
+/// The 96 rounded fixtures (the 12 full-precision controls, `clean_*`, are left out: their
+/// exact polytope is the original hull, with nothing to simplify).
 fn cases() -> Vec<Case> {
-    let mut out = Vec::new();
-    let mut paths: Vec<_> = std::fs::read_dir("tests/fixtures/rounded")
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| {
-            p.file_name()
-                .unwrap()
-                .to_string_lossy()
-                .starts_with("rounded_")
-        })
-        .collect();
-    paths.sort();
-    for p in paths {
-        let v: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
-        if v["kind"] != "vertex_enum_rounded" {
-            continue;
-        }
-        let n = v["dim"].as_u64().unwrap() as usize;
-        let a: Vec<Vec<f64>> = serde_json::from_value(v["h"]["a"].clone()).unwrap();
-        let b: Vec<f64> = serde_json::from_value(v["h"]["b"].clone()).unwrap();
-        let verts: Vec<Vec<f64>> = serde_json::from_value(v["vertices"].clone()).unwrap();
-        out.push(Case {
-            name: v["name"].as_str().unwrap().to_string(),
+    common::json_fixtures::<Fixture>("rounded")
+        .into_iter()
+        .filter(|f| f.name.starts_with("rounded_"))
+        .map(|f| Case {
             h: HRep::new(
-                DMatrix::from_fn(a.len(), n, |i, j| a[i][j]),
-                DVector::from_vec(b),
+                DMatrix::from_fn(f.h.a.len(), f.dim, |i, j| f.h.a[i][j]),
+                DVector::from_vec(f.h.b),
             )
             .unwrap(),
-            exact: verts
+            exact: f
+                .vertices
                 .iter()
                 .map(|x| DVector::from_column_slice(x))
                 .collect(),
-            hull_vertices: v["n_hull_vertices"].as_u64().unwrap() as usize,
-            scale: v["scale"].as_f64().unwrap(),
-        });
-    }
-    out
+            hull_vertices: f.n_hull_vertices,
+            scale: f.scale,
+            name: f.name,
+        })
+        .collect()
 }
 
 /// Lawson & Hanson's active-set non-negative least squares, min ‖A z − b‖ with z ≥ 0.
