@@ -351,10 +351,22 @@ pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> 
         let simple = active[v].len() == rows.q
             && edges.len() == rows.q
             && edges.iter().all(|e| e.exact.is_some());
-        // A·d for every exact direction at once (one blocked product instead of a row loop
-        // per edge)
-        // (below a few hundred rows, the per-row loops of the ratio test are faster)
-        let exact: Vec<usize> = (0..edges.len())
+        // the edges to walk: all but the one back to the vertex this one was reached from
+        let walked: Vec<(usize, Vec<usize>)> = edges
+            .iter()
+            .enumerate()
+            .map(|(j, e)| {
+                let mut basis = e.basis.clone();
+                basis.sort_unstable();
+                (j, basis)
+            })
+            .filter(|(_, basis)| back.as_ref() != Some(basis))
+            .collect();
+        // A·d for every exact direction walked, at once: one blocked product instead of a row
+        // loop per edge (below a few hundred rows, the per-row loops are faster)
+        let exact: Vec<usize> = walked
+            .iter()
+            .map(|&(j, _)| j)
             .filter(|&j| edges[j].exact.is_some() && rows.len() >= BLOCKED_ROWS)
             .collect();
         let dirs = DMatrix::from_fn(rows.q, exact.len(), |i, c| {
@@ -362,21 +374,18 @@ pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> 
         });
         let (along, along_err) = rows.products(&dirs);
         let m = rows.len();
-        for (j, edge) in edges.iter().enumerate() {
-            let mut basis = edge.basis.clone();
-            basis.sort_unstable();
-            if back.as_ref() == Some(&basis) {
-                continue;
-            }
+        for (j, basis) in walked {
+            let edge = &edges[j];
             let col = exact.iter().position(|&c| c == j);
             let pre = col.map(|c| (&along.as_slice()[c * m..(c + 1) * m], along_err[c]));
             let Some((ahead, idx)) = walk(rows, &verts[v], edge, &mut slack_at_v, pre)? else {
                 continue;
             };
-            // every other edge is walked from both ends, so about half the walks reach a known
-            // vertex: the point x0 + t·d (double-double, within about 1e-30 of the exact vertex,
-            // far inside the merge tolerance) finds it, and only a new vertex pays for its
-            // exact basic solution (which keeps rounding from accumulating along the walk)
+            // an edge that did not discover its far end is walked from both ends, so many walks
+            // reach a known vertex: the point x0 + t·d (double-double, so within its rounding
+            // of the exact vertex, far inside the merge tolerance) finds it, and only a new
+            // vertex pays for its exact basic solution (which keeps rounding from accumulating
+            // along the walk)
             if index.find(&ahead, &verts).is_some() {
                 continue;
             }
