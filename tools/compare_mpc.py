@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
-"""Time tubesynth's nonlinear MPC step against CasADi + IPOPT on the same NLP.
+"""Time tubesynth's nonlinear MPC step against CasADi + IPOPT on the same NLP, pair by pair.
 
-The cases are written to a temp dir as one JSON file per horizon and mode and given to
+Each case is written to a temp dir as a one-case JSON file per solver (and, for RTI, one file
+per horizon) and given to
 
     target/release/examples/mpc_timing INPUT.json --reps R
 
 (one JSON line per case: {"name", "median_s", "max_s", "built_median_s", "warm_median_s", "cost", "slack",
-"status", "inputs", "states", ...}), once with "mode": "converged" (full SQP: the NLP optimum
-our side finds; the cost is compared) and once with "mode": "rti" (its warm time is shown),
+"status", "inputs", "states", ...}), in every round with "mode": "converged" (full SQP: the NLP
+optimum our side finds; the cost is compared) and once with "mode": "rti" (its warm time is shown),
 for each of our two QP solvers ("solver": "clarabel", the sparse interior-point solver, and
 "dual_active_set", the condensed Goldfarb-Idnani solver and the runtime's default).
 The peer states the same NLP (37) in CasADi (multiple shooting, states as variables) and solves
@@ -18,13 +19,21 @@ it with IPOPT from zero increments (dv = 0, eps = 0, states from the rollout wit
        a_i xi_k - sigma_i eps <= b_i and phi_o(s_k, e_y,k) >= 1 - eps  (k = 1..Hp).
 All data come from sets/gao2014.tube.json (the .ron twin is what our binary reads).
 
-Usage: python3 tools/compare_mpc.py [--no-build] [--quick] [--reps 5] [--ours-reps 21]
+Usage: python3 tools/compare_mpc.py [--no-build] [--quick] [--reps 5] [--ours-reps 21] [--rounds 3]
                                     [--json OUT] [--only SUBSTR] [--bin PATH] [--strict-bounds]
                                     [--solver clarabel|dual_active_set|both]
 Times: ours = median of --ours-reps cold steps (fresh controller, solver setup included);
 IPOPT = median of --reps solve calls of one nlpsol (its construction is not timed; wall
-time of the call and IPOPT's own t_wall_total). Consistency: the cost of OUR inputs and slack
-under this script's cost must equal our reported cost (relative 1e-9), else a WARNING.
+time of the call and IPOPT's own t_wall_total).
+Pairing: the machine's speed drifts (up to 2x within seconds), so the two sides of a ratio
+are timed back to back. Each of --rounds rounds walks the cases; per case it runs our binary
+(converged, each solver) on that case alone and then IPOPT on it, and keeps both medians.
+Reported: ours / built / IPOPT ms = median over rounds of the per-round medians; IPOPT/ours
+(and IPOPT/built) = median over rounds of the per-round ratio, with the min-max of the
+per-round IPOPT/ours ratios beside it. RTI is run once per horizon and solver, not paired.
+Consistency: the cost of OUR inputs and slack under this script's cost must equal our
+reported cost (relative 1e-9), else a WARNING; it and the cost comparison use the first
+round (costs are deterministic; a round whose cost differs gets a WARNING).
 """
 
 import os
@@ -207,31 +216,131 @@ def make_cases(vbar, quick):
     return out
 
 
+def write_input(indir, solver, mode, cases, tag):
+    """One input file of our binary: these cases (all of one Hp, Hc, Hi) in one mode, with one solver."""
+    c0 = cases[0]
+    path = os.path.join(indir, f"{solver}_{mode}_{tag}.json")
+    with open(path, "w") as fh:
+        json.dump({"set": SET_RON, "mode": mode, "hp": c0["hp"], "hc": c0["hc"], "hi": c0["hi"], "solver": solver,
+                   "cases": [{k: c[k] for k in ("name", "xi0", "u_prev", "obstacles", "preview")} for c in cases]}, fh)
+    return path
+
+
+def ours_case(res, name):
+    return res.get(name, {"ok": False, "error": res.get("error", "missing")})
+
+
+def run_rti(args, indir, cases, solvers):
+    """RTI warm times by (solver, case name): one call per horizon and solver; shown, not in a ratio, so not paired."""
+    out = {}
+    for h in sorted({(c["hp"], c["hc"], c["hi"]) for c in cases}):
+        group = [c for c in cases if (c["hp"], c["hc"], c["hi"]) == h]
+        for solver in solvers:
+            print(f"[hp {h[0]}] ours ({solver}, rti) ...", flush=True)
+            res = run_ours(args.bin, write_input(indir, solver, "rti", group, f"hp{h[0]}"), args.ours_reps,
+                           args.ours_timeout)
+            out.update({(solver, c["name"]): ours_case(res, c["name"]) for c in group})
+    return out
+
+
+def run_paired(args, indir, cases, solvers, problems):
+    """rounds[r][case name] = {"ours": {solver: output}, "ipopt": output}. The machine's speed drifts within
+    seconds, so in every round each case runs on our side alone and then at once on IPOPT's: the two times of
+    one round's ratio are seconds apart, not a whole phase."""
+    paths = {(s, c["name"]): write_input(indir, s, "converged", [c], c["name"]) for s in solvers for c in cases}
+    rounds = []
+    for r in range(args.rounds):
+        rounds.append({})
+        for c in cases:
+            pb = problems.setdefault(c["hp"], Problem(SET_JSON, c["hp"], c["hc"], c["hi"]))
+            print(f"[round {r + 1}/{args.rounds}] [{c['name']}] ours", end="", flush=True)
+            ours = {}
+            for s in solvers:
+                ours[s] = ours_case(run_ours(args.bin, paths[(s, c["name"])], args.ours_reps, args.ours_timeout), c["name"])
+                print(f" ({s}) {1e3 * ours[s]['median_s']:.3g} ms" if ours[s].get("ok") else f" ({s}) FAIL", end="",
+                      flush=True)
+            p = run_ipopt(pb, c, args.reps, args.strict_bounds)
+            print(f", IPOPT {1e3 * p['median_s']:.3g} ms, {p['status']}, {p['iterations']} iterations", flush=True)
+            rounds[-1][c["name"]] = {"ours": ours, "ipopt": p}
+    return rounds
+
+
+def median_of(xs):
+    """Median of the rounds that have a value (None: our binary failed in that round)."""
+    xs = [x for x in xs if x is not None]
+    return statistics.median(xs) if xs else None
+
+
+def spread(costs):
+    """Largest relative difference of a case's cost over the rounds (0 if deterministic, as expected)."""
+    costs = [x for x in costs if x is not None]
+    return max(abs(x - costs[0]) / max(abs(costs[0]), 1.0) for x in costs) if costs else 0.0
+
+
+def paired(outs, ipopt_s):
+    """Per-round lists of one case and solver (None where our binary failed) and their medians over rounds;
+    ratios are taken within a round, then the median over rounds."""
+    ours_s = [o["median_s"] if o.get("ok") else None for o in outs]
+    built_s = [o.get("built_median_s") if o.get("ok") else None for o in outs]
+    ratio = [p / o if o else None for p, o in zip(ipopt_s, ours_s)]
+    built_ratio = [p / b if b else None for p, b in zip(ipopt_s, built_s)]
+    ok = [x for x in ratio if x is not None]
+    return ({"ours_s": ours_s, "built_s": built_s, "ratio": ratio, "built_ratio": built_ratio},
+            {"ours_s": median_of(ours_s), "built_s": median_of(built_s), "ratio": median_of(ratio),
+             "ratio_min": min(ok, default=None), "ratio_max": max(ok, default=None),
+             "built_ratio": median_of(built_ratio)})
+
+
 def print_table(rows, solver):
     f = lambda x, s="{:.3g}": "-" if x is None else s.format(x)  # noqa: E731
+    ms = lambda x: f(None if x is None else 1e3 * x)  # noqa: E731
     print(f"\n-- ours with solver = {solver}")
     hdr = ["case", "ours ms", "ours built ms", "RTI warm ms", "IPOPT ms", "IPOPT t_wall", "IPOPT/ours",
-           "IPOPT/built", "it", "cost ours", "cost IPOPT", "reldiff", "eps ours", "eps IPOPT",
+           "min–max", "IPOPT/built", "it", "cost ours", "cost IPOPT", "reldiff", "eps ours", "eps IPOPT",
            "status ours / IPOPT", "check"]
     table = [hdr]
     for row in rows:
         r = row["by_solver"][solver]
-        o, ort, p = r["ours"], r["ours_rti"], row["ipopt"]
-        built = o.get("built_median_s") if o.get("ok") else None
-        table.append([row["case"], f(1e3 * o["median_s"] if o.get("ok") else None), f(1e3 * built if built else None),
-                      f(1e3 * ort["warm_median_s"] if ort.get("ok") else None),
-                      f(1e3 * p["median_s"]), f(1e3 * p["ipopt_wall_s"]), f(p["median_s"] / o["median_s"] if o.get("ok") else None),
-                      f(p["median_s"] / built if built else None),
+        o, ort, p, m, pm = r["ours"], r["ours_rti"], row["ipopt"], r["paired"], row["ipopt_paired"]
+        span = None if m["ratio_min"] is None else f"{f(m['ratio_min'])}–{f(m['ratio_max'])}"
+        table.append([row["case"], ms(m["ours_s"]), ms(m["built_s"]),
+                      ms(ort["warm_median_s"] if ort.get("ok") else None),
+                      ms(pm["median_s"]), ms(pm["ipopt_wall_s"]), f(m["ratio"]), f(span, "{}"), f(m["built_ratio"]),
                       str(p["iterations"]), f(o.get("cost"), "{:.6g}"), f(p["cost"], "{:.6g}"),
                       f(r["reldiff"], "{:.1e}"), f(o.get("slack"), "{:.2g}"), f(p["slack"], "{:.2g}"),
                       f"{o.get('status', 'FAIL')} / {p['status']}", f(r["check"], "{:.0e}")])
-    print_aligned(table, left=(0, 14))
+    print_aligned(table, left=(0, 15))
+
+
+def make_row(c, pb, per_round, rti, solvers):
+    """One case: paired times over the rounds; cost checks from one round (the first where ours ran)."""
+    ps = [x["ipopt"] for x in per_round]
+    p, ipopt_s = ps[0], [q["median_s"] for q in ps]
+    row = {"case": c["name"], "input": c, "ipopt": p, "cost_spread": spread([q["cost"] for q in ps]),
+           "ipopt_rounds": {"median_s": ipopt_s, "ipopt_wall_s": [q["ipopt_wall_s"] for q in ps]},
+           "ipopt_paired": {"median_s": statistics.median(ipopt_s),
+                            "ipopt_wall_s": statistics.median([q["ipopt_wall_s"] for q in ps])}, "by_solver": {}}
+    for solver in solvers:
+        outs = [x["ours"][solver] for x in per_round]
+        o, check, reldiff = next((x for x in outs if x.get("ok")), outs[0]), None, None
+        if o.get("ok"):  # consistency: our inputs and slack under this script's cost
+            o["cost_here"] = pb.cost(c["xi0"], c["u_prev"], o["inputs"], o["slack"], c["preview"])
+            check = abs(o["cost_here"] - o["cost"]) / max(abs(o["cost"]), 1.0)
+            o["violation"] = violation(pb, c, o["inputs"], o["slack"])
+            o["states_err"] = float(np.max(np.abs(pb.rollout(c["xi0"], o["inputs"], c["preview"]) - np.array(o["states"]))))
+            reldiff = abs(o["cost"] - p["cost"]) / max(abs(o["cost"]), abs(p["cost"]), 1.0)
+        rounds, summary = paired(outs, ipopt_s)
+        row["by_solver"][solver] = {"ours": o, "ours_rti": rti[(solver, c["name"])], "check": check, "reldiff": reldiff,
+                                    "cost_spread": spread([x.get("cost") for x in outs]), "rounds": rounds,
+                                    "paired": summary}
+    return row
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--reps", type=int, default=5, help="IPOPT solves per case (median reported)")
-    ap.add_argument("--ours-reps", type=int, default=21, help="repetitions inside our binary")
+    ap.add_argument("--reps", type=int, default=5, help="IPOPT solves per case and round (median reported)")
+    ap.add_argument("--ours-reps", type=int, default=21, help="repetitions inside our binary, per case and round")
+    ap.add_argument("--rounds", type=int, default=3, help="paired rounds (ours then IPOPT, per case; default 3)")
     ap.add_argument("--no-build", action="store_true", help="do not run cargo build first")
     ap.add_argument("--quick", action="store_true", help="four Hp = 16 cases only")
     ap.add_argument("--json", metavar="OUT", help="write all results to this JSON file")
@@ -242,6 +351,7 @@ def main():
     ap.add_argument("--solver", choices=("clarabel", "dual_active_set", "both"), default="both",
                     help="which of our QP solvers to time (default both)")
     args = ap.parse_args()
+    args.rounds = max(args.rounds, 1)
     t_start = time.perf_counter()
     if not args.no_build:
         cmd = ["cargo", "build", "--release", "--example", "mpc_timing"]
@@ -255,44 +365,24 @@ def main():
     vbar = json.load(open(SET_JSON))["model"]["v_nominal"]
     cases = [c for c in make_cases(vbar, args.quick) if not args.only or args.only in c["name"]]
     stamp = lambda: os.stat(args.bin).st_mtime_ns if os.path.exists(args.bin) else None  # noqa: E731
-    ours, stamp0 = {}, stamp()
+    stamp0 = stamp()
     solvers = ("clarabel", "dual_active_set") if args.solver == "both" else (args.solver,)
+    problems = {}
     with tempfile.TemporaryDirectory(prefix="mpc_cmp_") as indir:
-        for h in sorted({(c["hp"], c["hc"], c["hi"]) for c in cases}):
-            group = [c for c in cases if (c["hp"], c["hc"], c["hi"]) == h]
-            for solver in solvers:
-                for mode in ("converged", "rti"):
-                    path = os.path.join(indir, f"{solver}_{mode}_hp{h[0]}.json")
-                    with open(path, "w") as fh:
-                        json.dump({"set": SET_RON, "mode": mode, "hp": h[0], "hc": h[1], "hi": h[2], "solver": solver,
-                                   "cases": [{k: c[k] for k in ("name", "xi0", "u_prev", "obstacles", "preview")}
-                                             for c in group]}, fh)
-                    print(f"[hp {h[0]}] ours ({solver}, {mode}) ...", flush=True)
-                    res = run_ours(args.bin, path, args.ours_reps, args.ours_timeout)
-                    for c in group:
-                        ours[(solver, mode, c["name"])] = res.get(c["name"], {"ok": False, "error": res.get("error", "missing")})
-    rows, problems = [], {}
-    for c in cases:
-        pb = problems.setdefault(c["hp"], Problem(SET_JSON, c["hp"], c["hc"], c["hi"]))
-        print(f"[{c['name']}] IPOPT ...", end="", flush=True)
-        p = run_ipopt(pb, c, args.reps, args.strict_bounds)
-        print(f" {p['status']}, {p['iterations']} iterations", flush=True)
-        by_solver = {}
-        for solver in solvers:
-            o, check, reldiff = ours[(solver, "converged", c["name"])], None, None
-            if o.get("ok"):  # consistency: our inputs and slack under this script's cost
-                o["cost_here"] = pb.cost(c["xi0"], c["u_prev"], o["inputs"], o["slack"], c["preview"])
-                check = abs(o["cost_here"] - o["cost"]) / max(abs(o["cost"]), 1.0)
-                o["violation"] = violation(pb, c, o["inputs"], o["slack"])
-                o["states_err"] = float(np.max(np.abs(pb.rollout(c["xi0"], o["inputs"], c["preview"]) - np.array(o["states"]))))
-                reldiff = abs(o["cost"] - p["cost"]) / max(abs(o["cost"]), abs(p["cost"]), 1.0)
-            by_solver[solver] = {"ours": o, "ours_rti": ours[(solver, "rti", c["name"])], "check": check, "reldiff": reldiff}
-        rows.append({"case": c["name"], "input": c, "ipopt": p, "by_solver": by_solver})
-    print(f"\ntimes in ms: ours = converged SQP, cold (fresh controller, setup included), median of {args.ours_reps}; "
+        rti = run_rti(args, indir, cases, solvers)
+        rounds = run_paired(args, indir, cases, solvers, problems)
+    rows = [make_row(c, problems[c["hp"]], [rd[c["name"]] for rd in rounds], rti, solvers) for c in cases]
+    print(f"\ntimes in ms, PAIRED: in each of {args.rounds} rounds every case runs on our binary alone and then at "
+          f"once on IPOPT; a time is the median over rounds of the per-round medians, IPOPT/ours and IPOPT/built "
+          f"the median over rounds of the per-round ratio (both sides of it seconds apart), min–max the smallest "
+          f"and largest per-round IPOPT/ours. "
+          f"ours = converged SQP, cold (fresh controller, setup included), median of {args.ours_reps}; "
           f"ours built = the same from zero increments on an already built controller (the QP structure exists, "
-          f"as in a running loop; the start is the one IPOPT gets); "
-          f"RTI warm = one QP on a running controller; IPOPT = solve call / IPOPT's t_wall_total, median of {args.reps}; "
-          f"IPOPT/ours > 1: ours is faster; reldiff = |cost ours - cost IPOPT| / max(|costs|, 1); "
+          f"as in a running loop; the start is the one IPOPT gets), from the same binary call; "
+          f"RTI warm = one QP on a running controller, one run before the rounds, NOT paired; "
+          f"IPOPT = solve call / IPOPT's t_wall_total, median of {args.reps}; "
+          f"IPOPT/ours > 1: ours is faster; costs, it, eps and status from one round (the first where ours ran); "
+          f"reldiff = |cost ours - cost IPOPT| / max(|costs|, 1); "
           f"check = |our cost re-evaluated here - our cost| / max(|cost|, 1)")
     for solver in solvers:
         print_table(rows, solver)
@@ -300,11 +390,17 @@ def main():
         p = row["ipopt"]
         if not p["success"]:
             print(f"WARNING: {row['case']}: IPOPT: {p['status']}")
+        if row["cost_spread"] > CHECK_TOL:
+            print(f"WARNING: {row['case']}: IPOPT's cost differs over the rounds by {row['cost_spread']:.1e}")
         for solver, r in row["by_solver"].items():
             o, name = r["ours"], f"{row['case']} ({solver})"
             if not o.get("ok"):
                 print(f"WARNING: {name}: our binary failed: {o.get('error')}")
                 continue
+            if None in r["rounds"]["ours_s"]:
+                print(f"WARNING: {name}: our binary failed in some rounds; their ratios are left out")
+            if r["cost_spread"] > CHECK_TOL:
+                print(f"WARNING: {name}: our cost differs over the rounds by {r['cost_spread']:.1e}")
             if r["check"] > CHECK_TOL or o["states_err"] > 1e-9:
                 print(f"WARNING: {name}: our cost re-evaluated here differs by {r['check']:.1e} (states by "
                       f"{o['states_err']:.1e}): the NLP statements differ")
@@ -314,12 +410,12 @@ def main():
                       f"{o['slack']:.3g}, IPOPT {p['slack']:.3g}; violation ours {o['violation']:.1e}, "
                       f"IPOPT {p['violation']:.1e})")
     if stamp() != stamp0:
-        print(f"WARNING: {args.bin} changed during the run (rebuilt?): the two modes may come from two builds")
+        print(f"WARNING: {args.bin} changed during the run (rebuilt?): the modes and rounds may come from two builds")
     print(f"total run time {time.perf_counter() - t_start:.1f} s")
     if args.json:
         with open(args.json, "w") as fh:
-            json.dump({"reps": args.reps, "ours_reps": args.ours_reps, "strict_bounds": args.strict_bounds,
-                       "results": rows}, fh, indent=1)
+            json.dump({"reps": args.reps, "ours_reps": args.ours_reps, "rounds": args.rounds,
+                       "strict_bounds": args.strict_bounds, "results": rows}, fh, indent=1)
         print(f"wrote {args.json}")
 
 

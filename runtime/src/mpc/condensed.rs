@@ -41,6 +41,10 @@ pub struct CondensedQp {
     pub support: Vec<usize>,
 }
 
+/// Steps whose rows of the weighted states share one product in the Hessian's staircase
+/// (their widest prefix): fewer makes more, smaller products.
+const STAIRCASE_STEPS: usize = 4;
+
 /// Index of ε in y.
 const E: usize = 0;
 /// Offset of the blocks Δv in y.
@@ -97,11 +101,13 @@ pub fn condense(
     for k in 0..hp {
         let a = m.ad + m.gamma * m.model.jacobian_g(&traj[k]);
         let mut next = DMatrix::zeros(6, nz);
+        // column by column with the fixed-size 6 × 6 product: a general gemm of 6 × 6 by
+        // 6 × w paid more in dispatch than in arithmetic here
         let w = width[k];
-        if w > 0 {
-            let a = DMatrix::from_column_slice(6, 6, a.as_slice());
-            next.columns_mut(0, w)
-                .gemm(1.0, &a, &sens[k].columns(0, w), 0.0);
+        let (src, dst) = (sens[k].as_slice(), next.as_mut_slice());
+        for q in 0..w {
+            let col = a * State::from_column_slice(&src[6 * q..6 * q + 6]);
+            dst[6 * q..6 * q + 6].copy_from_slice(col.as_slice());
         }
         for (j, &c) in counts[k].iter().enumerate() {
             if c != 0.0 {
@@ -115,7 +121,11 @@ pub fn condense(
         sens.push(next);
     }
     let affine: Vec<DVector<f64>> = (0..=hp)
-        .map(|k| DVector::from_column_slice(traj[k].as_slice()) - &sens[k] * &y_hat)
+        .map(|k| {
+            let w = width[k];
+            DVector::from_column_slice(traj[k].as_slice())
+                - sens[k].columns(0, w) * y_hat.rows(0, w)
+        })
         .collect();
     // cost
     let mut h = DMatrix::zeros(nz, nz);
@@ -142,18 +152,50 @@ pub fn condense(
     // gemm on the explicit transpose: nalgebra's gemm_tr forms one dot product per entry,
     // while gemm goes through the blocked kernel
     let stacked_t = stacked.transpose();
-    h.gemm(1.0, &stacked_t, &stacked, 1.0);
+    // the rows of step k are zero beyond width[k], which grows with k: groups of
+    // STAIRCASE_STEPS steps take the product on their widest prefix only (a quarter fewer
+    // flops at Hp = 32), the steps at full width in one product
+    let per_step = weighted.len();
+    let mut k = 1;
+    while k < hp {
+        let full = width[k] == nz;
+        let end = if full {
+            hp
+        } else {
+            (k + STAIRCASE_STEPS).min(hp)
+        };
+        let w = width[end - 1];
+        let (r0, len) = ((k - 1) * per_step, (end - k) * per_step);
+        h.view_mut((0, 0), (w, w)).gemm(
+            1.0,
+            &stacked_t.view((0, r0), (w, len)),
+            &stacked.view((r0, 0), (len, w)),
+            1.0,
+        );
+        k = end;
+    }
     g.gemv_tr(1.0, &stacked, &rho, 1.0);
+    // Σₖ DₖᵀRDₖ: every input component has the same counts, so their Gram matrix Σₖ cₖcₖᵀ
+    // (and Σₖ cₖ for the gradient) is formed once and scaled by each 2rᵢ
+    let mut gram = DMatrix::<f64>::zeros(nb, nb);
+    let mut column_sums = vec![0.0; nb];
     for ck in &counts {
-        for i in 0..3 {
-            for (j1, &c1) in ck.iter().enumerate() {
-                if c1 == 0.0 {
-                    continue;
-                }
-                g[V + 3 * j1 + i] += 2.0 * st.r[i] * c1 * u_prev[i];
-                for (j2, &c2) in ck.iter().enumerate() {
-                    h[(V + 3 * j1 + i, V + 3 * j2 + i)] += 2.0 * st.r[i] * c1 * c2;
-                }
+        for (j1, &c1) in ck.iter().enumerate() {
+            if c1 == 0.0 {
+                continue;
+            }
+            column_sums[j1] += c1;
+            for (j2, &c2) in ck.iter().enumerate() {
+                gram[(j1, j2)] += c1 * c2;
+            }
+        }
+    }
+    for i in 0..3 {
+        let two_r = 2.0 * st.r[i];
+        for j1 in 0..nb {
+            g[V + 3 * j1 + i] += two_r * column_sums[j1] * u_prev[i];
+            for j2 in 0..nb {
+                h[(V + 3 * j1 + i, V + 3 * j2 + i)] += two_r * gram[(j1, j2)];
             }
         }
     }
@@ -182,12 +224,14 @@ pub fn condense(
         .collect();
     for k in 1..=hp {
         let (sk, w, xk) = (&sens[k], width[k], &traj[k]);
+        let skv = sk.as_slice();
         for (i, entries) in state_rows.iter().enumerate() {
-            let mut col = ct.column_mut(row);
+            let col = &mut ct.as_mut_slice()[row * nz..row * nz + nz];
             let mut off = set.state_b[i];
             for &(c, v) in entries {
-                for q in 0..w {
-                    col[q] += v * sk[(c, q)];
+                // S_k is 6 × nz column-major: entry (c, q) at 6q + c
+                for (q, cq) in col[..w].iter_mut().enumerate() {
+                    *cq += v * skv[6 * q + c];
                 }
                 off -= v * affine[k][c];
             }

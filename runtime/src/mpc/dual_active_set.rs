@@ -72,6 +72,8 @@ struct State<'a> {
     chol: nalgebra::Cholesky<f64, nalgebra::Dyn>,
     /// L⁻ᵀ, the factor J of the unconstrained start.
     j0: DMatrix<f64>,
+    /// Jᵀg, rotated with J's columns (so that a refresh need not form it again).
+    jg: Vec<f64>,
     g: &'a DVector<f64>,
     x: DVector<f64>,
     j: DMatrix<f64>,
@@ -120,6 +122,7 @@ impl<'a> State<'a> {
             norms,
             support,
             chol,
+            jg: vec![0.0; n],
             j0,
             g,
             x: DVector::zeros(n),
@@ -141,6 +144,7 @@ impl<'a> State<'a> {
     /// The unconstrained minimum x = −H⁻¹g with no active row, J = L⁻ᵀ.
     fn reset(&mut self) {
         self.j.copy_from(&self.j0);
+        self.jg.copy_from_slice(self.j0.tr_mul(self.g).as_slice());
         self.x = -self.chol.solve(self.g);
         self.r.fill(0.0);
         for &i in &self.active {
@@ -159,13 +163,9 @@ impl<'a> State<'a> {
         for c in q..n {
             self.z.axpy(self.dvec[c], &self.j.column(c), 1.0);
         }
-        for i in (0..q).rev() {
-            let mut s = self.dvec[i];
-            for c in i + 1..q {
-                s -= self.r[(i, c)] * self.rr[c];
-            }
-            self.rr[i] = s / self.r[(i, i)];
-        }
+        // R r = d₁ by columns (R is column-major, so each column is one contiguous slice)
+        self.rr[..q].copy_from_slice(&self.dvec.as_slice()[..q]);
+        upper_solve_in_place(&self.r, &mut self.rr[..q]);
         // ‖d₂‖² = zᵀn_p: the part of the normal outside the active span, in H's metric
         self.dvec.rows(q, n - q).norm() > DEPENDENCE_TOL * self.dvec.norm()
     }
@@ -202,13 +202,16 @@ impl<'a> State<'a> {
 
     /// c_pᵀv over the row's support.
     fn row_dot(&self, p: usize, v: &DVector<f64>) -> f64 {
-        let len = self.support[p];
-        self.ct.column(p).rows(0, len).dot(&v.rows(0, len))
+        let (len, n) = (self.support[p], v.len());
+        dot(
+            &self.ct.as_slice()[p * n..p * n + len],
+            &v.as_slice()[..len],
+        )
     }
 
     fn push_active(&mut self, p: usize, up: f64) {
         let q = self.active.len();
-        add_constraint(&mut self.j, &mut self.r, &mut self.dvec, q);
+        add_constraint((&mut self.j, &mut self.jg), &mut self.r, &mut self.dvec, q);
         self.active.push(p);
         self.u.push(up);
         self.is_active[p] = true;
@@ -217,7 +220,7 @@ impl<'a> State<'a> {
     fn remove_active(&mut self, l: usize) {
         let q = self.active.len();
         self.is_active[self.active[l]] = false;
-        drop_constraint(&mut self.j, &mut self.r, l, q);
+        drop_constraint((&mut self.j, &mut self.jg), &mut self.r, l, q);
         self.active.remove(l);
         self.u.remove(l);
     }
@@ -277,15 +280,20 @@ impl<'a> State<'a> {
         let window = PRICING_WINDOW.max(m / 8);
         let mut start = self.price_from.min(m);
         let mut scanned = 0;
+        let (ct, x) = (self.ct.as_slice(), self.x.as_slice());
+        let n = x.len();
         while scanned < m {
             let len = window.min(m - scanned);
             let (mut p, mut worst) = (None, 0.0);
-            for off in 0..len {
-                let i = (start + off) % m;
+            // the window wraps at most once: two plain ranges, no index arithmetic per row
+            let first = start..(start + len).min(m);
+            let second = 0..(start + len).saturating_sub(m);
+            for i in first.chain(second) {
                 if self.is_active[i] || self.norms[i] == 0.0 {
                     continue;
                 }
-                let v = self.row_dot(i, &self.x) - self.d[i];
+                let len = self.support[i];
+                let v = dot(&ct[i * n..i * n + len], &x[..len]) - self.d[i];
                 if v > FEAS_TOL * (1.0 + self.d[i].abs() + self.norms[i] * xn) {
                     let scaled = v / self.norms[i];
                     if scaled > worst {
@@ -307,33 +315,29 @@ impl<'a> State<'a> {
     /// Start from the rows `guess` (a previous active set): make them hold with equality; drop
     /// those whose multipliers come out negative and repeat, so that the result is an S-pair.
     /// Falls back to the cold start if that does not settle in a few rounds.
+    ///
+    /// The rows dropped leave by the same rotations as a drop in [`State::add`], so the rows
+    /// that stay keep their factors: rebuilding the remaining set from the unconstrained start,
+    /// as this once did, re-added about 30 rows to drop 2 on the obstacle QPs at Hp = 32.
     fn warm_start(&mut self, guess: &[usize]) {
-        let mut set: Vec<usize> = guess
-            .iter()
-            .copied()
-            .filter(|&i| i < self.d.len())
-            .collect();
-        for _ in 0..WARM_ROUNDS {
-            self.reset();
-            for &p in &set {
-                if !self.is_active[p] && self.norms[p] > 0.0 {
-                    let _ = self.factor_in(p);
-                }
+        for &p in guess {
+            if p < self.d.len() && !self.is_active[p] && self.norms[p] > 0.0 {
+                let _ = self.factor_in(p);
             }
+        }
+        for _ in 0..WARM_ROUNDS {
             self.refresh();
+            // from the last position down, so that the positions still to drop do not move
             let negative: Vec<usize> = (0..self.active.len())
                 .filter(|&k| self.u[k] < 0.0)
-                .map(|k| self.active[k])
                 .collect();
             if negative.is_empty() {
                 return;
             }
-            set = self
-                .active
-                .iter()
-                .copied()
-                .filter(|i| !negative.contains(i))
-                .collect();
+            for &k in negative.iter().rev() {
+                self.iterations += 1;
+                self.remove_active(k);
+            }
         }
         self.reset();
     }
@@ -345,29 +349,24 @@ impl<'a> State<'a> {
     /// orthogonal rotations and stay accurate. A warm start builds only J and R
     /// ([`State::factor_in`]) and takes x and u from here: stepping to each guessed row from
     /// the unconstrained minimum, as it once did, made long steps (ε sits at −λ/ρ there) and
-    /// computed directions it then discarded.
+    /// computed directions it then discarded. Jᵀg is not formed here: it is rotated with J.
     fn refresh(&mut self) {
         let (n, q) = (self.x.len(), self.active.len());
-        let jg = self.j.tr_mul(self.g);
+        let jg = &self.jg;
         let mut y = DVector::zeros(n);
         for k in 0..q {
-            let mut s = -self.d[self.active[k]];
-            for i in 0..k {
-                s -= self.r[(i, k)] * y[i];
-            }
-            y[k] = s / self.r[(k, k)];
+            // Rᵀy₁ = b_A row k: column k of R, contiguous
+            let rk = &self.r.as_slice()[k * n..k * n + k];
+            y[k] = (-self.d[self.active[k]] - dot(rk, &y.as_slice()[..k])) / self.r[(k, k)];
         }
         for k in q..n {
             y[k] = -jg[k];
         }
-        self.x = &self.j * &y;
-        for i in (0..q).rev() {
-            let mut s = y[i] + jg[i];
-            for c in i + 1..q {
-                s -= self.r[(i, c)] * self.u[c];
-            }
-            self.u[i] = s / self.r[(i, i)];
+        self.x.gemv(1.0, &self.j, &y, 0.0);
+        for i in 0..q {
+            self.u[i] = y[i] + jg[i];
         }
+        upper_solve_in_place(&self.r, &mut self.u[..q]);
     }
 
     fn finish(self, status: DasStatus) -> DasSolution {
@@ -428,10 +427,13 @@ pub fn kkt_residuals(
         let gap = (ct.column(i).dot(x) - d[i]).abs();
         complementarity = complementarity.max(gap / (1.0 + d[i].abs() + ct.column(i).norm() * xn));
     }
+    // one pass over each row for c_iᵀx and ‖c_i‖ (the check reads every row, so it does
+    // not rely on the solver's support hint)
+    let n = x.len();
     let primal = (0..d.len())
         .map(|i| {
-            let v = (ct.column(i).dot(x) - d[i]).max(0.0);
-            v / (1.0 + d[i].abs() + ct.column(i).norm() * xn)
+            let (cx, cc) = dot_and_norm2(&ct.as_slice()[i * n..(i + 1) * n], x.as_slice());
+            (cx - d[i]).max(0.0) / (1.0 + d[i].abs() + cc.sqrt() * xn)
         })
         .fold(0.0, f64::max);
     let scale = 1.0 + g.amax() + h.amax() * h.nrows() as f64 * x.amax();
@@ -505,20 +507,21 @@ pub fn solve_from(
 fn inverse_transpose_lower(l: &DMatrix<f64>) -> Option<DMatrix<f64>> {
     let n = l.nrows();
     // column j of L⁻¹ is row j of L⁻ᵀ; it is built in a contiguous buffer
+    // by columns of L (contiguous in column-major storage): x ← x − x_k·L[k+1.., k]
     let mut inv = DMatrix::zeros(n, n);
     let mut x = vec![0.0; n];
+    let ls = l.as_slice();
     for j in 0..n {
-        let djj = l[(j, j)];
-        if djj == 0.0 || !djj.is_finite() {
-            return None;
-        }
-        x[j] = 1.0 / djj;
-        for i in j + 1..n {
-            let mut s = 0.0;
-            for k in j..i {
-                s += l[(i, k)] * x[k];
+        x[j..].fill(0.0);
+        x[j] = 1.0;
+        for k in j..n {
+            let lkk = ls[k * n + k];
+            if lkk == 0.0 || !lkk.is_finite() {
+                return None;
             }
-            x[i] = -s / l[(i, i)];
+            let xk = x[k] / lkk;
+            x[k] = xk;
+            axpy(-xk, &ls[k * n + k + 1..(k + 1) * n], &mut x[k + 1..]);
         }
         for i in j..n {
             inv[(j, i)] = x[i];
@@ -538,17 +541,88 @@ fn givens(a: f64, b: f64) -> (f64, f64, f64) {
     }
 }
 
-/// Rotate columns a, b of J: J ← J·[[c, −s], [s, c]].
-fn rotate_columns(j: &mut DMatrix<f64>, a: usize, b: usize, c: f64, s: f64) {
-    for i in 0..j.nrows() {
-        let (ja, jb) = (j[(i, a)], j[(i, b)]);
-        j[(i, a)] = c * ja + s * jb;
-        j[(i, b)] = -s * ja + c * jb;
+/// Rotate columns a, b of J: J ← J·[[c, −s], [s, c]], and entries a, b of Jᵀg with them.
+fn rotate_columns((j, jg): (&mut DMatrix<f64>, &mut [f64]), a: usize, b: usize, c: f64, s: f64) {
+    debug_assert!(a < b);
+    let (ga, gb) = (jg[a], jg[b]);
+    jg[a] = c * ga + s * gb;
+    jg[b] = -s * ga + c * gb;
+    let n = j.nrows();
+    // columns are contiguous: two disjoint slices, so the loop has no bounds checks
+    let (left, right) = j.as_mut_slice().split_at_mut(b * n);
+    let (ca, cb) = (&mut left[a * n..(a + 1) * n], &mut right[..n]);
+    for (ja, jb) in ca.iter_mut().zip(cb.iter_mut()) {
+        let (x, y) = (*ja, *jb);
+        *ja = c * x + s * y;
+        *jb = -s * x + c * y;
+    }
+}
+
+/// Σ aᵢbᵢ over two slices of equal length (four partial sums, so the loop vectorises).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ac, bc) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ac
+        .remainder()
+        .iter()
+        .zip(bc.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ac.zip(bc) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
+/// (aᵀb, aᵀa) in one pass (four partial sums each).
+fn dot_and_norm2(a: &[f64], b: &[f64]) -> (f64, f64) {
+    let (mut ab, mut aa) = ([0.0; 4], [0.0; 4]);
+    let (ac, bc) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (mut tab, mut taa) = (0.0, 0.0);
+    for (x, y) in ac.remainder().iter().zip(bc.remainder()) {
+        tab += x * y;
+        taa += x * x;
+    }
+    for (x, y) in ac.zip(bc) {
+        for k in 0..4 {
+            ab[k] += x[k] * y[k];
+            aa[k] += x[k] * x[k];
+        }
+    }
+    (
+        (ab[0] + ab[1]) + (ab[2] + ab[3]) + tab,
+        (aa[0] + aa[1]) + (aa[2] + aa[3]) + taa,
+    )
+}
+
+/// y ← y + αx.
+fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += alpha * xi;
+    }
+}
+
+/// Solve R₁₁w = b in place for the leading q × q upper triangle of R (q = b.len()), by columns:
+/// w_c = b_c / R_cc, then b₀..c ← b₀..c − w_c·R₀..c,c, each column one contiguous slice.
+fn upper_solve_in_place(r: &DMatrix<f64>, b: &mut [f64]) {
+    let n = r.nrows();
+    let rs = r.as_slice();
+    for c in (0..b.len()).rev() {
+        let wc = b[c] / rs[c * n + c];
+        b[c] = wc;
+        axpy(-wc, &rs[c * n..c * n + c], &mut b[..c]);
     }
 }
 
 /// Make d = Jᵀn_p zero below position q by rotations of J's columns, and append d[0..=q] to R.
-fn add_constraint(j: &mut DMatrix<f64>, r: &mut DMatrix<f64>, d: &mut DVector<f64>, q: usize) {
+fn add_constraint(
+    (j, jg): (&mut DMatrix<f64>, &mut [f64]),
+    r: &mut DMatrix<f64>,
+    d: &mut DVector<f64>,
+    q: usize,
+) {
     let n = d.len();
     for k in (q + 1..n).rev() {
         let (c, s, h) = givens(d[k - 1], d[k]);
@@ -557,7 +631,7 @@ fn add_constraint(j: &mut DMatrix<f64>, r: &mut DMatrix<f64>, d: &mut DVector<f6
         }
         d[k - 1] = h;
         d[k] = 0.0;
-        rotate_columns(j, k - 1, k, c, s);
+        rotate_columns((j, jg), k - 1, k, c, s);
     }
     for i in 0..=q {
         r[(i, q)] = d[i];
@@ -566,7 +640,12 @@ fn add_constraint(j: &mut DMatrix<f64>, r: &mut DMatrix<f64>, d: &mut DVector<f6
 
 /// Remove active column l from R (q columns) and restore its triangle by rotations of rows,
 /// mirrored on J's columns.
-fn drop_constraint(j: &mut DMatrix<f64>, r: &mut DMatrix<f64>, l: usize, q: usize) {
+fn drop_constraint(
+    (j, jg): (&mut DMatrix<f64>, &mut [f64]),
+    r: &mut DMatrix<f64>,
+    l: usize,
+    q: usize,
+) {
     for c in l..q - 1 {
         for i in 0..q {
             r[(i, c)] = r[(i, c + 1)];
@@ -587,7 +666,7 @@ fn drop_constraint(j: &mut DMatrix<f64>, r: &mut DMatrix<f64>, l: usize, q: usiz
             r[(k, col)] = c * a + s * b;
             r[(k + 1, col)] = -s * a + c * b;
         }
-        rotate_columns(j, k, k + 1, c, s);
+        rotate_columns((j, jg), k, k + 1, c, s);
     }
 }
 
