@@ -56,14 +56,14 @@ pub fn family_figure(ff: &FamilyFile) -> Figure {
             digits,
         })
     };
-    Figure {
-        title: format!(
+    Figure::sized(
+        format!(
             "{}: tube family, {} of {} cells certified",
             ff.vehicle,
             codes.iter().filter(|c| c.is_none()).count(),
             codes.len()
         ),
-        panels: vec![
+        vec![
             panel(
                 "disturbance margin κ*",
                 ff.members.iter().map(|m| m.margin).collect(),
@@ -75,10 +75,6 @@ pub fn family_figure(ff: &FamilyFile) -> Figure {
                 2,
             ),
         ],
-        columns: 2,
-        panel_size: (
-            80 + 60 * ff.grid.speeds.len() as u32,
-            360 + 18 * legend.len() as u32,
-        ),
-    }
+        2,
+    )
 }

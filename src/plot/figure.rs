@@ -180,6 +180,19 @@ pub struct Figure {
     pub panels: Vec<Panel>,
     /// Panels per row.
     pub columns: usize,
-    /// Size of one panel in pixels.
+    /// The plot size each panel asks for, px: a minimum. The canvas grows to what the
+    /// content needs (heat-map rows, legends beside the plot, long captions).
     pub panel_size: (u32, u32),
+}
+
+impl Figure {
+    /// A figure whose panels take the size their content needs and no more.
+    pub fn sized(title: String, panels: Vec<Panel>, columns: usize) -> Self {
+        Self {
+            title,
+            panels,
+            columns,
+            panel_size: (0, 0),
+        }
+    }
 }

@@ -2,13 +2,11 @@
 //! each cell, and coded grey cells where there is none (their legend under the grid).
 
 use super::figure::HeatPanel;
-use super::render::{backend, FONT};
+use super::layout::{heat_legend_height, HEAT_LEGEND_FONT, HEAT_LEGEND_INDENT, HEAT_LEGEND_LINE};
+use super::style::{backend, FONT};
 use super::PlotError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-
-/// Height of one legend line, px.
-const LEGEND_LINE: u32 = 18;
 
 /// Light yellow (low) to dark blue (high).
 fn shade(t: f64) -> RGBColor {
@@ -34,8 +32,9 @@ pub(super) fn heat(area: &DrawingArea<SVGBackend, Shift>, p: &HeatPanel) -> Resu
             "a heat map needs a full grid of cells".into(),
         ));
     }
-    let legend_h = LEGEND_LINE * p.legend.len() as u32 + 6;
-    let (h, _) = area.dim_in_pixel();
+    let legend_h = heat_legend_height(p.legend.len());
+    // dim_in_pixel is (width, height): the legend strip comes off the height
+    let (_, h) = area.dim_in_pixel();
     let (grid, legend) = area.split_vertically(h.saturating_sub(legend_h));
     let mut chart = ChartBuilder::on(&grid)
         .caption(&p.title, (FONT, 17))
@@ -98,8 +97,11 @@ pub(super) fn heat(area: &DrawingArea<SVGBackend, Shift>, p: &HeatPanel) -> Resu
         legend
             .draw(&Text::new(
                 line.clone(),
-                (64, n as i32 * LEGEND_LINE as i32),
-                (FONT, 13).into_font().color(&BLACK),
+                (
+                    HEAT_LEGEND_INDENT as i32,
+                    n as i32 * HEAT_LEGEND_LINE as i32,
+                ),
+                (FONT, HEAT_LEGEND_FONT).into_font().color(&BLACK),
             ))
             .map_err(backend)?;
     }

@@ -11,8 +11,11 @@ pub mod family_figure;
 mod figure;
 mod heat;
 pub mod invariant_figure;
+mod layout;
+mod legend;
 mod render;
 mod scatter;
+mod style;
 pub mod tube_figure;
 pub mod tuning_figure;
 

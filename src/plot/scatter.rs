@@ -1,7 +1,7 @@
 //! Scatter panels: point clouds with markers, optionally joined (a Pareto front).
 
 use super::figure::{Marker, ScatterPanel};
-use super::render::{backend, colour, legend, range, xy_chart};
+use super::style::{backend, colour, range, xy_chart};
 use super::PlotError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -12,11 +12,6 @@ pub(super) fn scatter(
 ) -> Result<(), PlotError> {
     let xs = range(p.series.iter().flat_map(|s| s.points.iter().map(|q| q.0)))?;
     let ys = range(p.series.iter().flat_map(|s| s.points.iter().map(|q| q.1)))?;
-    // room above the points for the legend
-    let ys = (
-        ys.0,
-        ys.1 + (0.08 + 0.07 * p.series.len() as f64) * (ys.1 - ys.0),
-    );
     let mut chart = xy_chart(area, &p.title, &p.x_label, &p.y_label, xs, ys)?;
     for s in &p.series {
         let c = colour(s.role);
@@ -28,7 +23,7 @@ pub(super) fn scatter(
                 )))
                 .map_err(backend)?;
         }
-        let drawn = match s.marker {
+        match s.marker {
             Marker::Dot => chart.draw_series(
                 s.points
                     .iter()
@@ -46,14 +41,6 @@ pub(super) fn scatter(
             ),
         }
         .map_err(backend)?;
-        let marker = s.marker;
-        drawn
-            .label(s.label.clone())
-            .legend(move |(x, y)| match marker {
-                Marker::Cross => Cross::new((x + 7, y), 5, c.stroke_width(2)).into_dyn(),
-                Marker::Dot => Circle::new((x + 7, y), 3, c.mix(0.5).filled()).into_dyn(),
-                Marker::Circle => Circle::new((x + 7, y), 5, c.filled()).into_dyn(),
-            });
     }
-    legend(&mut chart, SeriesLabelPosition::UpperRight)
+    Ok(())
 }
