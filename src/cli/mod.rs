@@ -9,6 +9,7 @@ mod export;
 mod family;
 mod identify;
 pub mod invariant;
+mod iterates;
 pub mod merge;
 mod model;
 mod mrpi;

@@ -1,8 +1,11 @@
 //! `tubesynth plot SETFILE [-o OUT.svg] [--axes X,Y] [--all | --iterations]`.
 
+use super::iterates::iterate_outlines;
 use super::CliError;
 use crate::io::write_atomic;
-use crate::plot::tube_figure::{all_figure, iterations_figure, pair_figure, state_index};
+use crate::plot::tube_figure::{
+    all_figure, iterations_figure, pair_figure, picked_iterations, state_index,
+};
 use crate::plot::{render_svg, PlotError};
 use std::path::{Path, PathBuf};
 use tubesynth_runtime::schema::{SchemaFile, TubeFile};
@@ -53,7 +56,12 @@ pub fn write_figure(
     let fig = match kind {
         FigureKind::All => all_figure(tf, source),
         FigureKind::Pair(x, y) => pair_figure(tf, source, x, y),
-        FigureKind::Iterations(x, y) => iterations_figure(tf, source, x, y),
+        FigureKind::Iterations(x, y) => {
+            let picks = picked_iterations(tf.synthesis.record.len());
+            let outlines =
+                iterate_outlines(tf, (x, y), &picks).map_err(|e| fail(PlotError::Data(e)))?;
+            iterations_figure(tf, source, (x, y), &picks, outlines)
+        }
     }
     .map_err(fail)?;
     let svg = render_svg(&fig).map_err(fail)?;

@@ -10,8 +10,7 @@
 use super::figure::{Bar, BarPanel, Figure, LinePanel, Panel, Role, SetPanel, Shape, ShapeKind};
 use super::PlotError;
 use crate::polytope::{HRep, Polytope, Zonotope};
-use crate::tube::{algorithm1_observed, settings_of, IterationLimits};
-use crate::vehicle::{TubeDesign, INPUT_NAMES, STATE_NAMES, STATE_UNITS};
+use crate::vehicle::{INPUT_NAMES, STATE_NAMES, STATE_UNITS};
 use nalgebra::{DMatrix, DVector};
 use tubesynth_runtime::schema::{HRows, TubeFile};
 
@@ -48,7 +47,8 @@ fn block_zonotope(tf: &TubeFile, k: usize) -> Result<Zonotope, PlotError> {
     .map_err(data)
 }
 
-fn polygon_points(m: &DMatrix<f64>) -> Vec<(f64, f64)> {
+/// The columns of a 2 × k matrix of vertices as points.
+pub fn polygon_points(m: &DMatrix<f64>) -> Vec<(f64, f64)> {
     m.column_iter().map(|c| (c[0], c[1])).collect()
 }
 
@@ -238,70 +238,19 @@ pub fn picked_iterations(count: usize) -> Vec<usize> {
     v
 }
 
-/// Nested outlines Ω_i on (x, y), recomputed by re-running Algorithm 1 on the design of the
-/// embedded vehicle record (deterministic; its radii are checked against the file's record),
-/// and the box radii of every iteration relative to Z's.
+/// An iterate's index i and the polygon of Ω_i's projection.
+pub type IterateOutline = (usize, Vec<(f64, f64)>);
+
+/// Nested outlines Ω_i on (x, y) and the box radii of every iteration relative to Z's.
+/// `outlines` are the picked iterates' projections, (i, polygon), in order of i: the caller
+/// runs Algorithm 1 for them (the plot layer takes plain data and never runs the engine).
 pub fn iterations_figure(
     tf: &TubeFile,
     source: &str,
-    x: usize,
-    y: usize,
+    (x, y): (usize, usize),
+    picks: &[usize],
+    outlines: Vec<IterateOutline>,
 ) -> Result<Figure, PlotError> {
-    let f = &tf.vehicle;
-    let d = TubeDesign::new(f).map_err(data)?;
-    let settings = settings_of(f);
-    let limits = IterationLimits {
-        epsilon: settings.epsilon,
-        max_iterations: settings.max_iterations,
-        max_generators: settings.max_generators,
-        deadline: None,
-    };
-    let picks = picked_iterations(tf.synthesis.record.len());
-    let block_of = |s: usize| d.blocks.iter().position(|b| b.states.contains(&s));
-    let (bx, by) = (block_of(x), block_of(y));
-    let mut outlines: Vec<(usize, Vec<(f64, f64)>)> = Vec::new();
-    let mut failure = None;
-    let run = algorithm1_observed(&d, settings.mode, &limits, &mut |i, gens| {
-        if !picks.contains(&i) || failure.is_some() {
-            return;
-        }
-        let poly = match (bx, by) {
-            (Some(kx), Some(ky)) if kx == ky => {
-                let st = &d.blocks[kx].states;
-                let (px, py) = (
-                    st.iter().position(|&s| s == x).unwrap_or(0),
-                    st.iter().position(|&s| s == y).unwrap_or(0),
-                );
-                Zonotope::new(DVector::zeros(st.len()), gens[kx].clone())
-                    .and_then(|z| z.projection_polygon(px, py))
-                    .map(|m| polygon_points(&m))
-            }
-            _ => {
-                let r = |s: usize| {
-                    let k = block_of(s).unwrap_or(0);
-                    let p = d.blocks[k].states.iter().position(|&q| q == s).unwrap_or(0);
-                    gens[k].row(p).abs().sum()
-                };
-                let (rx, ry) = (r(x), r(y));
-                Ok(vec![(-rx, -ry), (rx, -ry), (rx, ry), (-rx, ry)])
-            }
-        };
-        match poly {
-            Ok(p) => outlines.push((i, p)),
-            Err(e) => failure = Some(e),
-        }
-    })
-    .map_err(data)?;
-    if let Some(e) = failure {
-        return Err(data(e));
-    }
-    if run.record.len() != tf.synthesis.record.len() {
-        return Err(PlotError::Data(format!(
-            "re-running Algorithm 1 gave {} iterations, the file records {}",
-            run.record.len(),
-            tf.synthesis.record.len()
-        )));
-    }
     let mut shapes = vec![Shape {
         label: "tube Z".into(),
         points: tube_polygon(tf, x, y)?,
