@@ -10,7 +10,7 @@
 //! this cannot realise — the true μ and loads, saturation, the wheels' spin-up — is model
 //! error that the tube's W has to cover.
 
-use super::plant::PlantParams;
+use super::plant_params::PlantParams;
 
 /// Fixed-point passes on δ (the rotation depends on δ itself; three passes change δ by less
 /// than 1e-6 rad at the paper's force levels).

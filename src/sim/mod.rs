@@ -23,6 +23,7 @@ pub mod monte_carlo;
 pub mod noise;
 pub mod planner;
 pub mod plant;
+pub mod plant_params;
 pub mod randomise;
 pub mod rates;
 pub mod report;

@@ -27,6 +27,7 @@
 mod nelder_mead;
 mod objective;
 mod report;
+mod run;
 mod search;
 mod space;
 mod swarm;
@@ -35,9 +36,8 @@ mod tuner;
 
 pub use objective::{evaluate, Evaluation, Figures, Outcome, KAPPA_CAP, LIMIT_COST, Y_CAP_BINDING};
 pub use report::{design_report, tune_report, weights_map, DesignReport, TuneReport};
-pub use search::{
-    search, Optimiser, SearchPlan, StopReason, Trial, BOUND_PENALTY, NM_SD_TOL, SIMPLEX_STEP,
-};
+pub use run::{StopReason, Trial, BOUND_PENALTY, NM_SD_TOL, SIMPLEX_STEP};
+pub use search::{search, Optimiser, SearchPlan};
 pub use space::{SearchSpace, Slot, LOG10_HI, LOG10_LO};
 pub use tuned_file::{tuned_name, tuned_vehicle, tuned_vehicle_text};
 pub use tuner::{pareto_front, round_gain, select, tune, TuneResult, TuneSettings, TIE_REL};

@@ -2,9 +2,7 @@
 //! in parallel; a start whose simplex collapses restarts at its best point, or at a uniform
 //! point when the restart brought no gain.
 
-use super::search::{
-    Context, Cost, Run, StopReason, Trial, BOUND_PENALTY, NM_SD_TOL, SIMPLEX_STEP,
-};
+use super::run::{Context, Cost, Run, StopReason, Trial, BOUND_PENALTY, NM_SD_TOL, SIMPLEX_STEP};
 use super::space::{SearchSpace, LOG10_HI, LOG10_LO};
 use super::TuneError;
 use argmin::core::Executor;

@@ -1,7 +1,7 @@
 //! argmin's particle swarm over the box of log-weights: one swarm, each generation evaluated in
 //! parallel (the run's `bulk_cost`), as many generations as the budget holds.
 
-use super::search::{Context, Cost, StopReason, Trial};
+use super::run::{Context, Cost, StopReason, Trial};
 use super::space::{LOG10_HI, LOG10_LO};
 use super::TuneError;
 use argmin::core::Executor;

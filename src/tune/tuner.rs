@@ -2,7 +2,8 @@
 //! y_Z among near-ties), and the chosen weights rounded to readable values and evaluated again.
 
 use super::objective::{evaluate, Evaluation};
-use super::search::{search, Optimiser, SearchPlan, StopReason, Trial};
+use super::run::{StopReason, Trial};
+use super::search::{search, Optimiser, SearchPlan};
 use super::space::SearchSpace;
 use super::TuneError;
 use crate::vehicle::{TubeGain, VehicleFile, Weights};

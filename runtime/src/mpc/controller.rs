@@ -2,6 +2,7 @@
 
 use super::condensed::{condense, CondensedQp};
 use super::dual_active_set::{self as das, DasStatus};
+use super::error::MpcError;
 use super::obstacle::Obstacle;
 use super::problem::{assemble, inputs, row_scales, simulate, Layout};
 use super::qp::{Qp, QpResult};
@@ -10,17 +11,6 @@ use crate::model::{Input, State};
 use crate::tube_set::TubeSet;
 use nalgebra::DVector;
 use std::time::{Duration, Instant};
-
-/// Bad arguments (a failed solve is a [`PlanStatus`], not an error).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum MpcError {
-    /// Invalid settings.
-    #[error("MPC settings: {0}")]
-    Settings(String),
-    /// Invalid step input (non-finite state, bad obstacle, …).
-    #[error("MPC input: {0}")]
-    Input(String),
-}
 
 /// How a plan was obtained.
 #[derive(Debug, Clone, PartialEq)]

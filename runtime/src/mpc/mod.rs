@@ -21,13 +21,15 @@
 mod condensed;
 mod controller;
 mod dual_active_set;
+mod error;
 mod obstacle;
 mod problem;
 mod qp;
 mod settings;
 
 pub use condensed::CondensedQp;
-pub use controller::{Mpc, MpcError, Plan, PlanStatus};
+pub use controller::{Mpc, Plan, PlanStatus};
+pub use error::MpcError;
 /// The dense QP solver of [`QpSolver::DualActiveSet`], for reuse and for testing.
 pub mod das {
     pub use super::dual_active_set::{

@@ -1,6 +1,6 @@
 //! Settings of the nominal MPC, with the paper's two presets.
 
-use super::controller::MpcError;
+use super::error::MpcError;
 
 /// How many QPs per step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
