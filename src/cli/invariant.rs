@@ -432,7 +432,7 @@ pub fn plot_if_invariant(
         .map_err(|e| fail(format!("plot: {e}")))?;
     let out_path = output
         .map(Path::to_path_buf)
-        .unwrap_or_else(|| super::plot::default_svg_path(path));
+        .unwrap_or_else(|| super::svg_path::default_svg_path(path));
     if out_path.extension().is_none_or(|e| e != "svg") {
         return Err(CliError::Usage(format!(
             "{}: the output must end in .svg",

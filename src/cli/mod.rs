@@ -16,6 +16,7 @@ mod mrpi;
 mod plot;
 mod poly;
 pub mod simulate;
+mod svg_path;
 mod synth;
 mod tune;
 
@@ -104,7 +105,7 @@ fn default_job(out: &mut dyn std::io::Write) -> Result<(), CliError> {
             message: e.to_string(),
         })?
     };
-    let svg = plot::default_svg_path(&set);
+    let svg = svg_path::default_svg_path(&set);
     plot::write_figure(&tf, &set.display().to_string(), &svg, plot::FigureKind::All)?;
     writeln!(
         out,

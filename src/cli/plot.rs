@@ -1,6 +1,7 @@
 //! `tubesynth plot SETFILE [-o OUT.svg] [--axes X,Y] [--all | --iterations]`.
 
 use super::iterates::iterate_outlines;
+use super::svg_path::default_svg_path;
 use super::CliError;
 use crate::io::write_atomic;
 use crate::plot::tube_figure::{
@@ -28,18 +29,6 @@ pub struct PlotArgs {
     /// Algorithm 1's nested iterates on the axes, and their box radii.
     #[arg(long)]
     pub iterations: bool,
-}
-
-/// `sets/gao2014.tube.ron` → `sets/gao2014.svg`.
-pub fn default_svg_path(set: &Path) -> PathBuf {
-    let s = set.to_string_lossy();
-    let stem = s
-        .strip_suffix(".tube.ron")
-        .or_else(|| s.strip_suffix(".tube.json"))
-        .or_else(|| s.strip_suffix(".ron"))
-        .or_else(|| s.strip_suffix(".json"))
-        .unwrap_or(&s);
-    PathBuf::from(format!("{stem}.svg"))
 }
 
 /// Render a figure of `tf` and write it atomically.

@@ -19,7 +19,7 @@
 //! half-width, as every scenario obstacle does.
 
 use super::noise::Noise;
-use super::scenario::{Friction, Initial, ScenarioObstacle};
+use super::scenario_parts::{Friction, Initial, ScenarioObstacle};
 use serde::{Deserialize, Serialize};
 
 /// Half the car's length, added to every cone ellipse's semi-axis along the road, m.

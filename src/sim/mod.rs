@@ -29,6 +29,7 @@ pub mod rates;
 pub mod report;
 pub mod road;
 pub mod scenario;
+pub mod scenario_parts;
 pub mod tally;
 pub mod tyre;
 

@@ -13,7 +13,7 @@
 //! gets in the full run.
 
 use super::noise::Noise;
-use super::scenario::{Friction, FrictionPatch, Initial, ScenarioObstacle};
+use super::scenario_parts::{Friction, FrictionPatch, Initial, ScenarioObstacle};
 use serde::{Deserialize, Serialize};
 use statrs::distribution::{ContinuousCDF, Normal};
 
