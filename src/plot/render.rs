@@ -36,10 +36,18 @@ pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
         ))
         .map_err(backend)?;
         let areas = body.split_evenly((rows, cols));
+        // one legend width for every panel, so that panels stacked in a column share their
+        // plot width and their x axes line up
+        let side_w = fig
+            .panels
+            .iter()
+            .map(|p| legend::width(&legend::entries(p)))
+            .max()
+            .unwrap_or(0);
         for (panel, area) in fig.panels.iter().zip(&areas) {
             let entries = legend::entries(panel);
             let (w, _) = area.dim_in_pixel();
-            let (plot, side) = area.split_horizontally(w.saturating_sub(legend::width(&entries)));
+            let (plot, side) = area.split_horizontally(w.saturating_sub(side_w));
             match panel {
                 Panel::Sets(p) => sets(&plot, p)?,
                 Panel::Bars(p) => bars(&plot, p)?,

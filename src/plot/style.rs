@@ -30,10 +30,13 @@ pub(super) fn colour(role: Role) -> RGBColor {
         // Okabe–Ito reddish purple: apart from the series colours for colour-blind readers
         Role::Void => RGBColor(204, 121, 167),
         Role::Series(k) => {
+            // series 2 and 3 are drawn together most (nominal against actual, nominal against
+            // robust): Okabe–Ito's bluish green against red stays apart for red–green colour
+            // blindness, where tab10's green against red does not
             const P: [RGBColor; 6] = [
                 RGBColor(31, 119, 180),
                 RGBColor(230, 110, 20),
-                RGBColor(44, 160, 44),
+                RGBColor(0, 158, 115),
                 RGBColor(214, 39, 40),
                 RGBColor(148, 103, 189),
                 RGBColor(140, 86, 75),
