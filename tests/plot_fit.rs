@@ -140,10 +140,10 @@ fn heat(nx: usize, ny: usize, codes_every: usize) -> Figure {
     let ys: Vec<f64> = (0..ny).map(|j| 0.3 + 0.1 * j as f64).collect();
     let n = nx * ny;
     let failed = |k: usize| codes_every > 0 && k.is_multiple_of(codes_every);
-    let values = (0..n)
+    let values: Vec<Option<f64>> = (0..n)
         .map(|k| (!failed(k)).then_some(0.4 + 0.01 * k as f64))
         .collect();
-    let codes = (0..n)
+    let codes: Vec<Option<char>> = (0..n)
         .map(|k| failed(k).then_some(['S', 'E', 'L', 'X'][k % 4]))
         .collect();
     let legend = if codes_every > 0 {
@@ -163,9 +163,9 @@ fn heat(nx: usize, ny: usize, codes_every: usize) -> Figure {
             y_label: "μ".into(),
             xs: xs.clone(),
             ys: ys.clone(),
-            values: Clone::clone(&values),
-            codes: Clone::clone(&codes),
-            legend: Clone::clone(&legend),
+            values: values.clone(),
+            codes: codes.clone(),
+            legend: legend.clone(),
             digits: 2,
         })
     };

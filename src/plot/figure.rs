@@ -171,6 +171,19 @@ pub enum Panel {
     Heat(HeatPanel),
 }
 
+impl Panel {
+    /// Its caption.
+    pub fn title(&self) -> &str {
+        match self {
+            Panel::Sets(p) => &p.title,
+            Panel::Bars(p) => &p.title,
+            Panel::Lines(p) => &p.title,
+            Panel::Scatter(p) => &p.title,
+            Panel::Heat(p) => &p.title,
+        }
+    }
+}
+
 /// Panels on a grid under one title.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Figure {

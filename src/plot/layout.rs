@@ -51,14 +51,7 @@ pub(super) fn panel_size(panel: &Panel, requested: (u32, u32)) -> (u32, u32) {
         }
         other => {
             let entries = legend::entries(other);
-            let title = match other {
-                Panel::Sets(p) => &p.title,
-                Panel::Bars(p) => &p.title,
-                Panel::Lines(p) => &p.title,
-                Panel::Scatter(p) => &p.title,
-                Panel::Heat(p) => &p.title,
-            };
-            let plot_w = requested.0.max(PLOT_MIN.0).max(caption(title));
+            let plot_w = requested.0.max(PLOT_MIN.0).max(caption(other.title()));
             let plot_h = requested.1.max(PLOT_MIN.1).max(legend::height(&entries));
             (plot_w + legend::width(&entries), plot_h)
         }

@@ -2,7 +2,7 @@
 //! collected from its plain data, the column is as wide as its longest label needs, and the
 //! canvas grows by that width (see [`super::layout`]).
 
-use super::figure::{Marker, Panel, ShapeKind};
+use super::figure::{Marker, Panel, Role, ShapeKind};
 use super::style::{backend, colour, fill_opacity, text_width, FONT};
 use super::PlotError;
 use plotters::coord::Shift;
@@ -59,22 +59,14 @@ pub(super) fn entries(panel: &Panel) -> Vec<Entry> {
             })
             .collect(),
         Panel::Bars(p) => vec![
-            entry(
-                &p.value_label,
-                colour(super::figure::Role::Tube),
-                Swatch::Fill(0.8),
-            ),
-            entry(
-                &p.bound_label,
-                colour(super::figure::Role::Envelope),
-                Swatch::Fill(0.5),
-            ),
+            entry(&p.value_label, colour(Role::Tube), Swatch::Fill(0.8)),
+            entry(&p.bound_label, colour(Role::Envelope), Swatch::Fill(0.5)),
         ],
         Panel::Lines(p) => p
             .series
             .iter()
             .enumerate()
-            .map(|(k, s)| entry(&s.0, colour(super::figure::Role::Series(k)), Swatch::Line))
+            .map(|(k, s)| entry(&s.0, colour(Role::Series(k)), Swatch::Line))
             .collect(),
         Panel::Scatter(p) => p
             .series
