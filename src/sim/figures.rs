@@ -124,12 +124,20 @@ fn shade(shapes: &mut Vec<Shape>, stretches: &[(f64, f64)]) {
 
 /// Trajectory of trial 0: nominal plan, actual path and ξ̄ ± Z in e_y, per controller.
 pub fn trajectory(ctx: &Context, runs: &[&RunResult]) -> Figure {
+    // one road length for every panel, so that the stacked panels share their s axis
+    let paths: Vec<Vec<(f64, f64)>> = runs
+        .iter()
+        .filter_map(|r| r.trace.as_ref())
+        .flat_map(|tr| [&tr.nominal, &tr.actual])
+        .map(|xs| xs.iter().map(|x| (x[5], x[4])).collect())
+        .collect();
+    let common = s_range(&paths.iter().map(Vec::as_slice).collect::<Vec<_>>());
     let mut panels = Vec::new();
     for r in runs {
         let Some(tr) = &r.trace else { continue };
         let nominal: Vec<(f64, f64)> = tr.nominal.iter().map(|x| (x[5], x[4])).collect();
         let actual: Vec<(f64, f64)> = tr.actual.iter().map(|x| (x[5], x[4])).collect();
-        let mut shapes = road_and_obstacles(ctx, s_range(&[&actual, &nominal]));
+        let mut shapes = road_and_obstacles(ctx, common);
         if r.controller.has_tube() {
             let radii = radii(ctx, tr);
             let band = |sign: f64| {
