@@ -71,7 +71,15 @@ pub(super) fn entries(panel: &Panel) -> Vec<Entry> {
         Panel::Scatter(p) => p
             .series
             .iter()
-            .map(|s| entry(&s.label, colour(s.role), Swatch::Mark(s.marker)))
+            .map(|s| {
+                // a joined series (a front) reads as its line, not as its small markers
+                let swatch = if s.joined {
+                    Swatch::Line
+                } else {
+                    Swatch::Mark(s.marker)
+                };
+                entry(&s.label, colour(s.role), swatch)
+            })
             .collect(),
         Panel::Heat(_) => vec![],
     }
