@@ -9,20 +9,14 @@ use serde::Deserialize;
 use tubesynth::polytope::{HRep, Polytope};
 
 #[derive(Deserialize)]
-struct H {
-    a: Vec<Vec<f64>>,
-    b: Vec<f64>,
-}
-
-#[derive(Deserialize)]
 struct Fixture {
     name: String,
     kind: String,
     dim: usize,
     points: Option<Vec<Vec<f64>>>,
-    h: Option<H>,
+    h: Option<common::HRows>,
     vertices: Vec<Vec<f64>>,
-    facets: Option<H>,
+    facets: Option<common::HRows>,
     irredundant_rows: Option<Vec<usize>>,
     volume: f64,
 }
@@ -31,9 +25,8 @@ fn columns(n: usize, rows: &[Vec<f64>]) -> DMatrix<f64> {
     DMatrix::from_fn(n, rows.len(), |i, j| rows[j][i])
 }
 
-fn unit_rows(h: &H, n: usize) -> (DMatrix<f64>, DVector<f64>) {
-    let mut a = DMatrix::from_fn(h.a.len(), n, |i, j| h.a[i][j]);
-    let mut b = DVector::from_column_slice(&h.b);
+fn unit_rows(h: &common::HRows, n: usize) -> (DMatrix<f64>, DVector<f64>) {
+    let (mut a, mut b) = h.matrices(n);
     for i in 0..a.nrows() {
         let nr = a.row(i).norm();
         a.row_mut(i).scale_mut(1.0 / nr);
@@ -109,11 +102,8 @@ fn vertex_enumeration_matches_cddlib() {
     for i in of_kind(&all, "vertex_enum", 15) {
         let f = &all[i];
         let (n, h) = (f.dim, f.h.as_ref().unwrap());
-        let hr = HRep::new(
-            DMatrix::from_fn(h.a.len(), n, |i, j| h.a[i][j]),
-            DVector::from_column_slice(&h.b),
-        )
-        .unwrap();
+        let (a, b) = h.matrices(n);
+        let hr = HRep::new(a, b).unwrap();
         let p = Polytope::from_hrep(hr);
         // the minimal H-form is exactly the reference's irredundant rows, normalised
         let (ua, ub) = unit_rows(h, n);

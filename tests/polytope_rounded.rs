@@ -9,23 +9,17 @@
 
 mod common;
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 use serde::Deserialize;
 use tubesynth::polytope::tolerance::VENUM_DELTA;
 use tubesynth::polytope::{HRep, Polytope};
-
-#[derive(Deserialize)]
-struct H {
-    a: Vec<Vec<f64>>,
-    b: Vec<f64>,
-}
 
 #[derive(Deserialize)]
 struct Fixture {
     name: String,
     dim: usize,
     digits: u32,
-    h: H,
+    h: common::HRows,
     vertices: Vec<Vec<f64>>,
     scale: f64,
     /// The largest width of the set along an axis.
@@ -37,9 +31,8 @@ fn fixtures() -> Vec<Fixture> {
 }
 
 fn polytope(f: &Fixture) -> Polytope {
-    let n = f.dim;
-    let a = DMatrix::from_fn(f.h.a.len(), n, |i, j| f.h.a[i][j]);
-    Polytope::from_hrep(HRep::new(a, DVector::from_column_slice(&f.h.b)).unwrap())
+    let (a, b) = f.h.matrices(f.dim);
+    Polytope::from_hrep(HRep::new(a, b).unwrap())
 }
 
 /// The largest distance from a point of `from` to its nearest point of `to` (Euclidean).

@@ -8,16 +8,10 @@ use serde::Deserialize;
 use tubesynth::polytope::{simplify, HRep, Polytope, PolytopeError, SimplifySettings};
 
 #[derive(Deserialize)]
-struct H {
-    a: Vec<Vec<f64>>,
-    b: Vec<f64>,
-}
-
-#[derive(Deserialize)]
 struct Fixture {
     name: String,
     dim: usize,
-    h: H,
+    h: common::HRows,
     vertices: Vec<Vec<f64>>,
     n_hull_vertices: usize,
     scale: f64,
@@ -38,11 +32,10 @@ fn cases() -> Vec<Case> {
         .into_iter()
         .filter(|f| f.name.starts_with("rounded_"))
         .map(|f| Case {
-            h: HRep::new(
-                DMatrix::from_fn(f.h.a.len(), f.dim, |i, j| f.h.a[i][j]),
-                DVector::from_vec(f.h.b),
-            )
-            .unwrap(),
+            h: {
+                let (a, b) = f.h.matrices(f.dim);
+                HRep::new(a, b).unwrap()
+            },
             exact: f
                 .vertices
                 .iter()

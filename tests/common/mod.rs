@@ -4,6 +4,23 @@
 use nalgebra::{DMatrix, DVector};
 use tubesynth::polytope::Polytope;
 
+/// The rows aᵢ·x ≤ bᵢ of a fixture's H-form, as the fixture scripts write them.
+#[derive(Debug, Clone, serde::Deserialize)]
+pub struct HRows {
+    pub a: Vec<Vec<f64>>,
+    pub b: Vec<f64>,
+}
+
+impl HRows {
+    /// (A, b) in `dim` dimensions.
+    pub fn matrices(&self, dim: usize) -> (DMatrix<f64>, DVector<f64>) {
+        (
+            DMatrix::from_fn(self.a.len(), dim, |i, j| self.a[i][j]),
+            DVector::from_column_slice(&self.b),
+        )
+    }
+}
+
 /// Deterministic xorshift generator (the tests must not depend on an unseeded RNG).
 pub struct Rng(u64);
 impl Rng {
