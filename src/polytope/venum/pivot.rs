@@ -25,35 +25,46 @@
 //!    {d ∈ K : g·d = −1}, g = Σ aᵢ/‖aᵢ‖ (bounded, since K is pointed), found by the ordinary
 //!    conversion one dimension lower. Each ray names q − 1 independent rows that stay tight
 //!    along it; their exact common line is the edge.
-//! 3. *Ratio test.* Along the edge's line, the feasible interval [t_lo, t_hi] over all rows;
-//!    the far end is the next vertex, recomputed as the exact solution of the edge's rows and
-//!    the entering row. Every vertex returned is a basic solution of the rows, verified
+//! 3. *Ratio test.* Along the edge's line, the first row that stops the move; the far end
+//!    is the next vertex, the exact solution of the edge's rows and the entering row. Every
+//!    vertex returned is a basic solution of the rows (to double-double rounding), verified
 //!    feasible in double-double.
-//! 4. *Identity.* Two vertices closer than [`PIVOT_MERGE_TOL`] (∞-norm, relative) are one.
-//!    Every edge leaves a vertex over at least the active tolerance (a row that is not active
-//!    has a slack above it), so a walk never merges a vertex with its own neighbour.
+//! 4. *Identity.* A simple vertex is named by its q active rows. Otherwise two vertices
+//!    closer than [`PIVOT_MERGE_TOL`] (∞-norm, relative) are one. Every edge leaves a vertex
+//!    over at least the active tolerance (a row that is not active has a slack above it), so
+//!    a walk never merges a vertex with its own neighbour.
 //!
 //! The vertex graph of a polytope is connected, so the walk reaches every vertex.
 //!
 //! **Cost.** Every decision is first taken in f64 with a rigorous error bound (a dot product
 //! of q terms is within (q + 3)·ε·(|bᵢ| + Σ|aᵢⱼxⱼ|) of its exact value); only the rows the
 //! bound cannot decide, the near-ties of a ratio test and the near-active rows, are
-//! evaluated in double-double. Each vertex costs O(q·m) f64 operations per edge (the f64
-//! slacks at the vertex are computed once and shared by its edges) and one q × q
-//! double-double factorisation for its exact basic solution. A far end that is already known
-//! is recognised from the point x0 + t·d before that factorisation (half the walks end so,
-//! since every edge is walked from both ends). At a simple vertex reached from a simple one,
-//! the edge directions come from the neighbour's by the simplex method's pivot update in
-//! O(q²), with a fresh factorisation at least every [`PIVOTS_PER_FACTORISATION`] pivots,
-//! and the edge back is not walked. The polar hull is near-linear in f64 and still faster,
-//! which is why the walk comes first only for visibly rounded rows (`super::rounded`).
+//! evaluated in double-double. The walk does one ratio test per vertex it finds, not one per
+//! edge end:
+//! - *Edges to known vertices are not walked.* A line meets the set in one segment, so a
+//!   known simple vertex on all q − 1 rows of an edge is its far end ([`Ridges`]). Without
+//!   this, four in five ratio tests of a rounded 6-D set only found a known vertex again.
+//! - *A walk that ends at a known vertex* is recognised by the rows that stop it, before any
+//!   double-double work.
+//! - *The products A·d* for every edge walked from a vertex are formed at once, and shared
+//!   with the slacks found when the vertex was (one pass over the rows each).
+//! - *Pivots.* At a simple vertex reached from a simple one, the edge directions come from
+//!   the neighbour's by the simplex method's update in O(q²), and the point x0 + t·d is the
+//!   vertex's coordinates when exactly the walk's rows are active there; a fresh
+//!   factorisation and basic solution at least every [`PIVOTS_PER_FACTORISATION`] pivots
+//!   keep rounding from accumulating along a walk.
+//!
+//! The polar hull is near-linear in f64 and still faster, which is why the walk comes first
+//! only for visibly rounded rows (`super::rounded`).
 
 use super::canonical_inner;
 use super::dd::Dd;
 use crate::polytope::error::{PolytopeError, Result};
 use crate::polytope::hrep::HRep;
 use nalgebra::{DMatrix, DVector};
+use rustc_hash::{FxHashMap, FxHasher};
 use std::collections::{BTreeMap, VecDeque};
+use std::hash::Hasher;
 
 /// A row is active at a point when its slack is at most this, relative to the row's norm and
 /// the set's scale. Exact vertices closer than about this are merged. Double-double rounding
@@ -97,6 +108,9 @@ pub(super) struct Rows {
     /// (q + 3)·ε: the relative error bound of an f64 dot product with q terms, with margin.
     gamma: f64,
 }
+
+/// The rows active at a point, and every row's f64 slack there with its error bound.
+type ActiveAndSlacks = (Vec<usize>, Vec<(f64, f64)>);
 
 /// How a row stands at a point.
 enum Standing {
@@ -170,8 +184,25 @@ impl Rows {
     /// looser bound (against |A|·|V|) costs a second product nothing, and only decides which
     /// rows, already within rounding of zero, are looked at exactly.
     fn products(&self, v: &DMatrix<f64>) -> (DMatrix<f64>, Vec<f64>) {
-        let p = &self.a_cm * v;
         let vmax = v.column_iter().map(|c| c.amax() * self.gamma).collect();
+        if self.len() >= BLOCKED_ROWS {
+            return (&self.a_cm * v, vmax);
+        }
+        // few rows: axpys down the columns of A (independent lanes, no reduction chains)
+        let (m, q, k) = (self.len(), self.q, v.ncols());
+        let mut p = DMatrix::zeros(m, k);
+        let a = self.a_cm.as_slice();
+        for (out, col) in p
+            .as_mut_slice()
+            .chunks_exact_mut(m)
+            .zip(v.as_slice().chunks_exact(q))
+        {
+            for (a_k, &x) in a.chunks_exact(m).zip(col) {
+                for (o, &aik) in out.iter_mut().zip(a_k) {
+                    *o += aik * x;
+                }
+            }
+        }
         (p, vmax)
     }
     /// [`Rows::slack_f64`] of every row at x.
@@ -210,18 +241,34 @@ impl Rows {
             Standing::Active
         }
     }
-    /// The active rows at x, or None if x violates a row.
-    fn active_if_feasible(&self, x: &[Dd]) -> Option<Vec<usize>> {
+    /// The active rows at x and the f64 slacks there (which the edges leaving x share), or
+    /// None if x violates a row.
+    fn active_if_feasible(&self, x: &[Dd]) -> Option<ActiveAndSlacks> {
+        self.active_if_feasible_on(x, &[])
+    }
+    /// [`Rows::active_if_feasible`] at a basic solution x of the rows `on` (sorted): those
+    /// are active by construction, so f64 not deciding them costs no exact slack.
+    fn active_if_feasible_on(&self, x: &[Dd], on: &[usize]) -> Option<ActiveAndSlacks> {
         let slacks = self.slacks_f64(x);
-        let mut act = Vec::new();
+        let mut act = Vec::with_capacity(self.q);
+        let mut next = on.iter().peekable();
         for (i, &(s, e)) in slacks.iter().enumerate() {
+            let basic = next.next_if(|&&r| r == i).is_some();
+            let tol = self.tol[i];
+            if s - e > tol {
+                continue;
+            }
+            if basic && s + e >= -tol {
+                act.push(i);
+                continue;
+            }
             match self.standing(i, x, s, e) {
                 Standing::Inactive => {}
                 Standing::Active => act.push(i),
                 Standing::Violated => return None,
             }
         }
-        Some(act)
+        Some((act, slacks))
     }
     /// The exact solution of `M x = r`, M made of the rows `idx` and the extra f64 rows.
     fn solve(&self, idx: &[usize], extra: &[&[f64]], rhs: &[Dd]) -> Option<Vec<Dd>> {
@@ -310,17 +357,17 @@ impl LuDd {
     }
 }
 
-/// An edge leaving a vertex: q − 1 independent rows whose common line it lies on, an
-/// approximate direction (f64) that orients it, and the exact direction when it is known.
+/// An edge leaving a vertex: q − 1 independent rows whose common line it lies on, and its
+/// exact direction when it is known, else an approximate one (f64) that orients it.
 struct Edge {
+    /// Sorted.
     basis: Vec<usize>,
+    /// The approximate direction; only read when `exact` is None (and then not empty).
     dir: Vec<f64>,
     exact: Option<Vec<Dd>>,
 }
 
-/// Vertices (in the rows' coordinates, rounded to f64) and the rows active at each, by
-/// adjacency search from the interior point `c`.
-/// Vertices in f64 and, for each, the rows active at it.
+/// Vertices in f64 (in the rows' coordinates) and, for each, the rows active at it.
 pub(super) type VerticesAndRows = (Vec<Vec<f64>>, Vec<Vec<usize>>);
 
 pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> {
@@ -329,10 +376,17 @@ pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> 
     let mut verts: Vec<Vec<Dd>> = Vec::new();
     let mut active: Vec<Vec<usize>> = Vec::new();
     let mut queue = VecDeque::new();
-    let act = rows
+    let (act, start_slacks) = rows
         .active_if_feasible(&start)
         .ok_or_else(|| PolytopeError::Numerical("the first vertex violates a row".into()))?;
     index.insert(&start, 0);
+    // simple vertices by their active rows (sorted)
+    let mut by_rows: FxHashMap<Vec<usize>, usize> = FxHashMap::default();
+    let mut ridges = Ridges::default();
+    if act.len() == rows.q {
+        by_rows.insert(act.clone(), 0);
+        ridges.insert(&act, 0);
+    }
     active.push(act);
     verts.push(start);
     queue.push_back(0usize);
@@ -341,62 +395,136 @@ pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> 
     // gave them (with the number of pivots since a fresh factorisation)
     let mut came_by: Vec<Option<Vec<usize>>> = vec![None];
     let mut inherited: Vec<Option<(Vec<Edge>, usize)>> = vec![None];
+    // the f64 slacks computed when a vertex was found, kept for its own edges while the
+    // queued ones fit in SLACK_BUDGET numbers
+    let slack_limit = (SLACK_BUDGET / rows.len().max(1)).max(1);
+    let mut kept = 1usize;
+    let mut slacks: Vec<Option<Vec<(f64, f64)>>> = vec![Some(start_slacks)];
+    let mut cands: Vec<(usize, bool)> = Vec::new();
+    let mut key: Vec<usize> = Vec::new();
     while let Some(v) = queue.pop_front() {
         let (edges, age) = match inherited[v].take() {
             Some(e) => e,
             None => (edges_at(rows, &verts[v], &active[v])?, 0),
         };
         let back = came_by[v].take();
-        let mut slack_at_v = None;
+        let mut slack_at_v = slacks[v].take();
+        if slack_at_v.is_some() {
+            kept -= 1;
+        }
         let simple = active[v].len() == rows.q
             && edges.len() == rows.q
             && edges.iter().all(|e| e.exact.is_some());
-        // the edges to walk: all but the one back to the vertex this one was reached from
-        let walked: Vec<(usize, Vec<usize>)> = edges
-            .iter()
-            .enumerate()
-            .map(|(j, e)| {
-                let mut basis = e.basis.clone();
-                basis.sort_unstable();
-                (j, basis)
-            })
-            .filter(|(_, basis)| back.as_ref() != Some(basis))
+        // the edges to walk: all but the one back to the vertex this one was reached from and
+        // those whose far end is known by its rows
+        let walked: Vec<usize> = (0..edges.len())
+            .filter(|&j| back.as_deref() != Some(edges[j].basis.as_slice()))
+            .filter(|&j| ridges.far_end(v, &edges[j].basis, &active).is_none())
             .collect();
-        // A·d for every exact direction walked, at once: one blocked product instead of a row
-        // loop per edge (below a few hundred rows, the per-row loops are faster)
+        // A·d for every exact direction walked, at once, before any ratio test: the rows are
+        // read once per vertex instead of once per edge
         let exact: Vec<usize> = walked
             .iter()
-            .map(|&(j, _)| j)
-            .filter(|&j| edges[j].exact.is_some() && rows.len() >= BLOCKED_ROWS)
+            .copied()
+            .filter(|&j| edges[j].exact.is_some())
             .collect();
         let dirs = DMatrix::from_fn(rows.q, exact.len(), |i, c| {
             edges[exact[c]].exact.as_ref().expect("exact")[i].hi
         });
         let (along, along_err) = rows.products(&dirs);
         let m = rows.len();
-        for (j, basis) in walked {
+        if !exact.is_empty() && slack_at_v.is_none() {
+            slack_at_v = Some(rows.slacks_f64(&verts[v]));
+        }
+        for j in walked {
             let edge = &edges[j];
             let col = exact.iter().position(|&c| c == j);
-            let pre = col.map(|c| (&along.as_slice()[c * m..(c + 1) * m], along_err[c]));
-            let Some((ahead, idx)) = walk(rows, &verts[v], edge, &mut slack_at_v, pre)? else {
-                continue;
+            let (hit, line) = match (col, &edge.exact) {
+                (Some(c), Some(d)) => {
+                    let sl = slack_at_v.as_deref().expect("the slacks at the vertex");
+                    let along_d = &along.as_slice()[c * m..(c + 1) * m];
+                    let Some(hit) = first_hit(
+                        rows,
+                        along_d,
+                        along_err[c],
+                        sl,
+                        &edge.basis,
+                        &mut cands,
+                        |i| (rows.slack(i, &verts[v]), rows.dot(i, d)),
+                    ) else {
+                        return Err(PolytopeError::Unbounded);
+                    };
+                    (hit, None)
+                }
+                _ => {
+                    let Some((x0, d)) = edge_line(rows, &verts[v], edge) else {
+                        continue;
+                    };
+                    let Some((k, t)) = ratio_test(rows, &x0, &d, &edge.basis) else {
+                        return Err(PolytopeError::Unbounded);
+                    };
+                    let hit = Hit {
+                        row: k,
+                        exact: None,
+                    };
+                    (hit, Some((x0, d, t)))
+                }
             };
             // an edge that did not discover its far end is walked from both ends, so many walks
-            // reach a known vertex: the point x0 + t·d (double-double, so within its rounding
-            // of the exact vertex, far inside the merge tolerance) finds it, and only a new
-            // vertex pays for its exact basic solution (which keeps rounding from accumulating
-            // along the walk)
+            // reach a known vertex. A simple vertex is the basic solution of its q active
+            // rows, so the walk's rows name it when it is known (before any double-double
+            // work); otherwise the point x0 + t·d (double-double, within its rounding of the
+            // exact vertex) finds it
+            key.clear();
+            key.extend_from_slice(&edge.basis);
+            let at = key.partition_point(|&r| r < hit.row);
+            key.insert(at, hit.row);
+            if by_rows.contains_key(key.as_slice()) {
+                continue;
+            }
+            let (ahead, alpha) = match line {
+                Some((x0, d, t)) => (along_line(&x0, &d, t), None),
+                None => {
+                    let d = edge.exact.as_ref().expect("an exact edge");
+                    let (s, rd) = hit
+                        .exact
+                        .unwrap_or_else(|| (rows.slack(hit.row, &verts[v]), rows.dot(hit.row, d)));
+                    let s = if s.lt(0.0) { Dd::ZERO } else { s };
+                    (along_line(&verts[v], d, s.div(rd)), Some(rd))
+                }
+            };
             if index.find(&ahead, &verts).is_some() {
                 continue;
             }
-            let Some(y) = rows.basic_solution(&idx) else {
-                continue;
+            let entering = hit.row;
+            // a far end reached from a simple vertex whose edges are pivoted keeps x0 + t·d as
+            // its coordinates when exactly the walk's rows are active there, and pivots its
+            // edges in turn; the fresh factorisation every PIVOTS_PER_FACTORISATION vertices
+            // recomputes the coordinates as a basic solution too, so neither accumulates
+            // rounding along a walk. Otherwise the vertex pays for its basic solution.
+            let young = simple && age + 1 < PIVOTS_PER_FACTORISATION;
+            let chained = if young {
+                rows.active_if_feasible_on(&ahead, &key)
+                    .filter(|(act, _)| *act == key)
+                    .map(|(act, sl)| (ahead, act, sl))
+            } else {
+                None
             };
-            if index.find(&y, &verts).is_some() {
-                continue;
-            }
-            let Some(act) = rows.active_if_feasible(&y) else {
-                continue; // the edge's line leaves the set before it reaches y
+            let (y, act, y_slacks, pivot) = match chained {
+                Some((y, act, sl)) => (y, act, sl, true),
+                None => {
+                    let Some(y) = rows.basic_solution(&key) else {
+                        continue;
+                    };
+                    if index.find(&y, &verts).is_some() {
+                        continue;
+                    }
+                    let Some((act, sl)) = rows.active_if_feasible_on(&y, &key) else {
+                        continue; // the edge's line leaves the set before it reaches y
+                    };
+                    let pivot = young && act == key;
+                    (y, act, sl, pivot)
+                }
             };
             let id = verts.len();
             if id >= MAX_PIVOT_VERTICES {
@@ -406,23 +534,25 @@ pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> 
                     limit: MAX_PIVOT_VERTICES,
                 });
             }
-            let entering = *idx.last().expect("the basis and the entering row");
-            let same_rows = act.len() == rows.q && {
-                let mut a = act.clone();
-                let mut b = idx.clone();
-                a.sort_unstable();
-                b.sort_unstable();
-                a == b
-            };
-            let pivoted = (simple && same_rows && age + 1 < PIVOTS_PER_FACTORISATION)
-                .then(|| pivot_edges(rows, &edges, j, entering))
+            let pivoted = pivot
+                .then(|| pivot_edges(rows, &edges, j, entering, alpha))
                 .flatten()
                 .map(|e| (e, age + 1));
             index.insert(&y, id);
+            if act.len() == rows.q {
+                by_rows.insert(act.clone(), id);
+                ridges.insert(&act, id);
+            }
             active.push(act);
             verts.push(y);
-            came_by.push(Some(basis));
+            came_by.push(Some(edge.basis.clone()));
             inherited.push(pivoted);
+            if kept < slack_limit {
+                kept += 1;
+                slacks.push(Some(y_slacks));
+            } else {
+                slacks.push(None);
+            }
             queue.push_back(id);
         }
     }
@@ -432,6 +562,59 @@ pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> 
         .collect();
     Ok((verts, active))
 }
+
+/// The simple vertices found, by the q − 1 rows of each edge at them. A line meets the set in
+/// one segment, whose ends are its only vertices, so a known vertex w ≠ v on all of an edge's
+/// rows is that edge's far end: the edge is not walked. Keys are hashes of the sorted rows;
+/// a collision is caught by checking w's rows, and only costs a walk.
+#[derive(Default)]
+struct Ridges {
+    ends: FxHashMap<u64, [u32; 2]>,
+}
+
+impl Ridges {
+    fn hash(rows: impl Iterator<Item = usize>) -> u64 {
+        let mut h = FxHasher::default();
+        for r in rows {
+            h.write_usize(r);
+        }
+        h.finish()
+    }
+    /// The ridges of a simple vertex `id` with sorted active rows `act`.
+    fn insert(&mut self, act: &[usize], id: usize) {
+        let Ok(id) = u32::try_from(id) else { return };
+        for p in 0..act.len() {
+            let key = Self::hash(
+                act.iter()
+                    .enumerate()
+                    .filter(|&(k, _)| k != p)
+                    .map(|(_, &r)| r),
+            );
+            let slot = self.ends.entry(key).or_insert([u32::MAX; 2]);
+            if let Some(free) = slot.iter_mut().find(|s| **s == u32::MAX) {
+                *free = id;
+            }
+        }
+    }
+    /// A known vertex other than v on all the rows `basis` (sorted).
+    fn far_end(&self, v: usize, basis: &[usize], active: &[Vec<usize>]) -> Option<usize> {
+        let ids = self.ends.get(&Self::hash(basis.iter().copied()))?;
+        ids.iter()
+            .map(|&w| w as usize)
+            .filter(|&w| w != v && w < active.len())
+            .find(|&w| is_subset(basis, &active[w]))
+    }
+}
+
+/// Is the sorted `a` inside the sorted `b`?
+fn is_subset(a: &[usize], b: &[usize]) -> bool {
+    let mut it = b.iter();
+    a.iter().all(|x| it.any(|y| y == x))
+}
+
+/// The f64 slacks (two numbers per row) kept for queued vertices, at most this many numbers
+/// in all (128 MiB): a vertex whose slacks are not kept computes them again.
+const SLACK_BUDGET: usize = 1 << 23;
 
 /// Ray shooting from the interior point: q moves, each exactly in the null space of the rows
 /// hit so far (a q × q double-double solve), each stopped by the exact first row hit, so the
@@ -460,9 +643,9 @@ fn first_vertex(rows: &Rows, c: &[f64]) -> Result<Vec<Dd>> {
             ));
         };
         let neg: Vec<Dd> = d.iter().map(|x| -*x).collect();
-        let hit = ratio_test(rows, &y, &d, &tight, None, None)
+        let hit = ratio_test(rows, &y, &d, &tight)
             .map(|h| (h, d.clone()))
-            .or_else(|| ratio_test(rows, &y, &neg, &tight, None, None).map(|h| (h, neg.clone())));
+            .or_else(|| ratio_test(rows, &y, &neg, &tight).map(|h| (h, neg.clone())));
         let Some(((k, t), d)) = hit else {
             return Err(PolytopeError::Unbounded);
         };
@@ -539,7 +722,7 @@ fn edges_at(rows: &Rows, _y: &[Dd], act: &[usize]) -> Result<Vec<Edge>> {
                         .filter(|&(k, _)| k != j)
                         .map(|(_, &i)| i)
                         .collect(),
-                    dir: d.iter().map(|x| x.hi).collect(),
+                    dir: Vec::new(),
                     exact: Some(d),
                 });
             }
@@ -566,19 +749,27 @@ const PIVOTS_PER_FACTORISATION: usize = 8;
 /// d_j becomes −d_j / a_k·d_j on edge j's rows. O(q²) double-double operations
 /// instead of a q × q factorisation and q solves. None when a_k·d_j is not positive (the row
 /// did not stop the move, so the rows are not what the walk assumed).
-fn pivot_edges(rows: &Rows, edges: &[Edge], j: usize, k: usize) -> Option<Vec<Edge>> {
+fn pivot_edges(
+    rows: &Rows,
+    edges: &[Edge],
+    j: usize,
+    k: usize,
+    alpha: Option<Dd>,
+) -> Option<Vec<Edge>> {
     let dj = edges[j].exact.as_ref()?;
-    let alpha = rows.dot(k, dj);
+    let alpha = alpha.unwrap_or_else(|| rows.dot(k, dj));
     if !alpha.gt(0.0) {
         return None;
     }
     let mut out = Vec::with_capacity(edges.len());
+    // one division: the reciprocal's rounding (a few units of 2⁻¹⁰⁶) is the quotients'
+    let inv = Dd::from(1.0).div(alpha);
     // the edge back (it leaves row k): −d_j / a_k·d_j on the rows of edge j. The walk skips
     // it, but a complete set of q edges is what the next pivot starts from
-    let back: Vec<Dd> = dj.iter().map(|&b| -b.div(alpha)).collect();
+    let back: Vec<Dd> = dj.iter().map(|&b| -(b * inv)).collect();
     out.push(Edge {
         basis: edges[j].basis.clone(),
-        dir: back.iter().map(|x| x.hi).collect(),
+        dir: Vec::new(),
         exact: Some(back),
     });
     for (i, e) in edges.iter().enumerate() {
@@ -586,7 +777,7 @@ fn pivot_edges(rows: &Rows, edges: &[Edge], j: usize, k: usize) -> Option<Vec<Ed
             continue;
         }
         let di = e.exact.as_ref()?;
-        let f = rows.dot(k, di).div(alpha);
+        let f = rows.dot(k, di) * inv;
         let d: Vec<Dd> = di.iter().zip(dj).map(|(&a, &b)| a - f * b).collect();
         // the edge keeps the rows of the old one except the row edge j left, plus k
         let left = edges[i]
@@ -600,13 +791,14 @@ fn pivot_edges(rows: &Rows, edges: &[Edge], j: usize, k: usize) -> Option<Vec<Ed
             .copied()
             .filter(|&r| Some(r) != left)
             .collect();
-        basis.push(k);
+        let at = basis.partition_point(|&r| r < k);
+        basis.insert(at, k);
         if basis.len() != rows.q - 1 {
             return None;
         }
         out.push(Edge {
             basis,
-            dir: d.iter().map(|x| x.hi).collect(),
+            dir: Vec::new(),
             exact: Some(d),
         });
     }
@@ -759,129 +951,121 @@ fn cone_edges(rows: &Rows, act: &[usize]) -> Result<Vec<Edge>> {
     Ok(edges)
 }
 
-/// The far end of an edge from y: the point x0 + t·d on the edge's line, and the rows (the
-/// edge's basis and the entering row) whose basic solution is that vertex; None if the edge's
-/// line misses the set.
-///
-/// `slack_at_y`: the f64 slacks at y, shared by the edges that start at y itself.
-fn walk(
-    rows: &Rows,
-    y: &[Dd],
-    e: &Edge,
-    slack_at_y: &mut Option<Vec<(f64, f64)>>,
-    along: Option<(&[f64], f64)>,
-) -> Result<Option<(Vec<Dd>, Vec<usize>)>> {
+/// The line {aᵢ·x = bᵢ, i ∈ basis} of an edge without an exact direction, exactly: its
+/// direction d and the point x0 on it with dir·x0 = dir·y; None if the rows lost their rank.
+fn edge_line(rows: &Rows, y: &[Dd], e: &Edge) -> Option<(Vec<Dd>, Vec<Dd>)> {
     let q = rows.q;
-    // the line {aᵢ·x = bᵢ, i ∈ basis} exactly: its direction d and a point x0 on it (y itself
-    // when y is a basic solution containing the basis, else the point with dir·x0 = dir·y)
-    let (d, x0, from_y) = match &e.exact {
-        Some(d) => (d.clone(), y.to_vec(), true),
-        None => {
-            let mut unit = vec![Dd::ZERO; q];
-            unit[q - 1] = Dd::from(1.0);
-            let Some(d) = rows.solve(&e.basis, &[&e.dir], &unit) else {
-                return Ok(None);
-            };
-            let mut rhs: Vec<Dd> = e.basis.iter().map(|&i| Dd::from(rows.b[i])).collect();
-            let mut dy = Dd::ZERO;
-            for (a, b) in e.dir.iter().zip(y) {
-                dy += b.mul_f64(*a);
-            }
-            rhs.push(dy);
-            let Some(x0) = rows.solve(&e.basis, &[&e.dir], &rhs) else {
-                return Ok(None);
-            };
-            (d, x0, false)
-        }
-    };
-    let shared = if from_y {
-        Some(
-            slack_at_y
-                .get_or_insert_with(|| rows.slacks_f64(y))
-                .as_slice(),
-        )
-    } else {
-        None
-    };
-    let along = along.filter(|_| from_y);
-    let Some((k, t)) = ratio_test(rows, &x0, &d, &e.basis, shared, along) else {
-        return Err(PolytopeError::Unbounded);
-    };
-    let mut idx = e.basis.clone();
-    idx.push(k);
-    let ahead = x0.iter().zip(&d).map(|(&x, &di)| x + t * di).collect();
-    Ok(Some((ahead, idx)))
+    let mut unit = vec![Dd::ZERO; q];
+    unit[q - 1] = Dd::from(1.0);
+    let d = rows.solve(&e.basis, &[&e.dir], &unit)?;
+    let mut rhs: Vec<Dd> = e.basis.iter().map(|&i| Dd::from(rows.b[i])).collect();
+    let mut dy = Dd::ZERO;
+    for (a, b) in e.dir.iter().zip(y) {
+        dy += b.mul_f64(*a);
+    }
+    rhs.push(dy);
+    let x0 = rows.solve(&e.basis, &[&e.dir], &rhs)?;
+    Some((x0, d))
 }
 
-/// The row that stops x0 + t·d first (t ≥ 0), decided exactly: f64 intervals for every row,
-/// double-double for the rows whose interval reaches the smallest upper bound.
-fn ratio_test(
+/// x0 + t·d.
+fn along_line(x0: &[Dd], d: &[Dd], t: Dd) -> Vec<Dd> {
+    x0.iter().zip(d).map(|(&x, &di)| x + t * di).collect()
+}
+
+/// The row that stops a move first, and its exact slack and aᵢ·d when a near-tie made the
+/// test compute them.
+struct Hit {
+    row: usize,
+    exact: Option<(Dd, Dd)>,
+}
+
+/// The row that stops a move x0 + t·d first (t ≥ 0), from aᵢ·d in f64 (`along`, error bound
+/// `g`·‖aᵢ‖₁) and the f64 slacks at x0, both computed beforehand (for all the edges at a
+/// vertex at once). When only one row remains and f64 decided it, it is the row, and no
+/// double-double work is done here; otherwise the remaining rows are compared exactly
+/// (`exact(i)` gives row i's slack and aᵢ·d in double-double). `cands` is scratch space.
+fn first_hit(
     rows: &Rows,
-    x0: &[Dd],
-    d: &[Dd],
+    along: &[f64],
+    g: f64,
+    slacks: &[(f64, f64)],
     skip: &[usize],
-    slack_at_x0: Option<&[(f64, f64)]>,
-    along_d: Option<(&[f64], f64)>,
-) -> Option<(usize, Dd)> {
-    let xf: Vec<f64> = x0.iter().map(|v| v.hi).collect();
-    let df: Vec<f64> = d.iter().map(|v| v.hi).collect();
-    let dnorm = norm(&df);
+    cands: &mut Vec<(usize, bool)>,
+    exact: impl Fn(usize) -> (Dd, Dd),
+) -> Option<Hit> {
     let lo_f = 1.0 - 4.0 * f64::EPSILON;
     let hi_f = 1.0 + 4.0 * f64::EPSILON;
-    // (row, lower bound, upper bound) of t for the rows that may stop the move
-    let mut cands: Vec<(usize, f64, f64)> = Vec::new();
-    let mut upper = f64::INFINITY;
-    // a row whose lower bound of t certainly exceeds the smallest upper bound so far cannot
-    // stop the move; the test multiplies instead of dividing (most rows end there), with a
-    // margin of 8ε for the products' rounding
     let widen = 1.0 + 8.0 * f64::EPSILON;
-    for i in 0..rows.len() {
-        let (rd, erd) = match along_d {
-            Some((p, g)) => (p[i], g * rows.l1[i]),
-            None => rows.dot_f64(i, &df),
-        };
-        // representation error of d (|d.lo| ≤ ε|d.hi|) is inside the margin of gamma
-        if rd < -erd {
-            continue; // moving away from the row
-        }
-        let (s, es) = match slack_at_x0 {
-            Some(sl) => sl[i],
-            None => rows.slack_f64(i, &xf),
-        };
-        if rd > erd && s - es > 0.0 {
-            if (s - es) * lo_f > upper * (rd + erd) * widen {
-                continue;
-            }
-            if skip.contains(&i) {
-                continue;
-            }
-            let lo = (s - es) / (rd + erd) * lo_f;
-            let hi = (s + es) / (rd - erd) * hi_f;
-            if lo <= upper {
-                upper = upper.min(hi);
-                cands.push((i, lo, hi));
-            }
-        } else if !skip.contains(&i) {
-            // sign of aᵢ·d or of the slack undecided in f64: always looked at exactly
-            cands.push((i, f64::NEG_INFINITY, f64::INFINITY));
-        }
-    }
-    let mut best: Option<(Dd, usize)> = None;
-    for &(i, lo, _) in &cands {
-        if lo > upper {
+    // one pass: a running upper bound of t (the smallest (s + es)/(rd − erd) so far, each a
+    // bound of the exact smallest t), and the rows whose lower bound reaches it when they are
+    // read, filtered again by the final bound. Most rows are certainly beyond the bound or
+    // moving away, which one well-predicted branch decides by multiplications.
+    let m = along.len();
+    let (l1, slacks) = (&rows.l1[..m], &slacks[..m]);
+    let mut upper = f64::INFINITY;
+    cands.clear();
+    for i in 0..m {
+        let (rd, erd, (s, es)) = (along[i], g * l1[i], slacks[i]);
+        let decided = (rd > erd) & (s > es);
+        let away = rd < -erd;
+        let beyond = decided & ((s - es) * lo_f > upper * (rd + erd) * widen);
+        if away | beyond || skip.contains(&i) {
             continue;
         }
-        let rd = rows.dot(i, d);
-        if !rd.gt(PARALLEL_DD * rows.norm[i] * dnorm) {
+        if decided {
+            upper = upper.min((s + es) / (rd - erd) * hi_f);
+        }
+        // sign of aᵢ·d or of the slack undecided in f64: always looked at exactly
+        cands.push((i, decided));
+    }
+    cands.retain(|&(i, decided)| {
+        let (rd, erd, (s, es)) = (along[i], g * l1[i], slacks[i]);
+        !decided || (s - es) / (rd + erd) * lo_f <= upper
+    });
+    if let [(row, true)] = cands.as_slice() {
+        return Some(Hit {
+            row: *row,
+            exact: None,
+        });
+    }
+    // the smallest t = sᵢ / aᵢ·d, compared as sᵢ·(a·d)_best < s_best·aᵢ·d (both aᵢ·d > 0)
+    let dnorm_tiny = PARALLEL_DD * g / rows.gamma;
+    let mut best: Option<(Dd, Dd, usize)> = None;
+    for &(i, _) in cands.iter() {
+        let (s, rd) = exact(i);
+        if !rd.gt(dnorm_tiny * rows.norm[i]) {
             continue; // parallel to the line or moving away
         }
-        let s = rows.slack(i, x0);
-        let t = if s.lt(0.0) { Dd::ZERO } else { s.div(rd) };
-        if best.is_none_or(|(bt, _)| t.cmp(bt).is_lt()) {
-            best = Some((t, i));
+        let s = if s.lt(0.0) { Dd::ZERO } else { s };
+        if best.is_none_or(|(bs, brd, _)| (s * brd).cmp(bs * rd).is_lt()) {
+            best = Some((s, rd, i));
         }
     }
-    best.map(|(t, i)| (i, t))
+    best.map(|(s, rd, row)| Hit {
+        row,
+        exact: Some((s, rd)),
+    })
+}
+
+/// The row that stops x0 + t·d first (t ≥ 0) and that t, decided exactly ([`first_hit`] on
+/// the f64 slacks at x0 and the f64 products A·d).
+fn ratio_test(rows: &Rows, x0: &[Dd], d: &[Dd], skip: &[usize]) -> Option<(usize, Dd)> {
+    let slacks = rows.slacks_f64(x0);
+    let (along, g) = rows.products(&DMatrix::from_iterator(rows.q, 1, d.iter().map(|v| v.hi)));
+    let exact = |i| (rows.slack(i, x0), rows.dot(i, d));
+    let hit = first_hit(
+        rows,
+        along.as_slice(),
+        g[0],
+        &slacks,
+        skip,
+        &mut Vec::new(),
+        exact,
+    )?;
+    let (s, rd) = hit.exact.unwrap_or_else(|| exact(hit.row));
+    let s = if s.lt(0.0) { Dd::ZERO } else { s };
+    Some((hit.row, s.div(rd)))
 }
 
 /// `k` independent rows among `idx` (greedy Gram–Schmidt on the unit rows, in order).
