@@ -85,6 +85,48 @@ pub(super) fn first_of_duplicates(points: &[DVector<f64>], tol: f64) -> Vec<usiz
     (0..points.len()).filter(|&i| !dup[i]).collect()
 }
 
+/// For every point, the slot in `keep` (indices of kept points) of the kept point nearest to
+/// it in the ∞-norm, the first such slot on ties. A kept point within `tol` lies in the
+/// window of first coordinates ±tol, which is searched first (kept points sorted by it);
+/// only a point with no kept point that close (the end of a chain of duplicates) needs a
+/// scan of them all.
+fn nearest_kept(points: &[DVector<f64>], keep: &[usize], tol: f64) -> Vec<usize> {
+    let dist = |a: &DVector<f64>, b: &DVector<f64>| {
+        a.iter()
+            .zip(b.iter())
+            .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
+    };
+    let mut slot_of = vec![usize::MAX; points.len()];
+    for (slot, &i) in keep.iter().enumerate() {
+        slot_of[i] = slot;
+    }
+    let mut by_first: Vec<(f64, usize)> = keep
+        .iter()
+        .enumerate()
+        .map(|(slot, &i)| (points[i][0], slot))
+        .collect();
+    by_first.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let nearest = |cands: &mut dyn Iterator<Item = usize>, p: &DVector<f64>| {
+        cands
+            .map(|slot| (dist(&points[keep[slot]], p), slot))
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+    };
+    (0..points.len())
+        .map(|i| {
+            if slot_of[i] != usize::MAX {
+                return slot_of[i];
+            }
+            let p = &points[i];
+            let lo = by_first.partition_point(|&(x, _)| x < p[0] - tol);
+            let hi = by_first.partition_point(|&(x, _)| x <= p[0] + tol);
+            match nearest(&mut by_first[lo..hi].iter().map(|&(_, s)| s), p) {
+                Some((d, slot)) if d <= tol => slot,
+                _ => nearest(&mut (0..keep.len()), p).expect("a kept point").1,
+            }
+        })
+        .collect()
+}
+
 /// Do the vertices `idx` span an affine flat of dimension q − 1?
 pub(super) fn spans_flat(idx: &[usize], verts: &[DVector<f64>], q: usize) -> bool {
     if idx.len() < q {
@@ -250,21 +292,11 @@ fn pivot_fallback(
     };
     // vertices closer than the output's resolution are one; their rows are merged
     let keep = first_of_duplicates(&verts, DUP_TOL);
-    let mut owner = vec![usize::MAX; verts.len()];
-    for (slot, &i) in keep.iter().enumerate() {
-        owner[i] = slot;
-    }
+    let owner = nearest_kept(&verts, &keep, DUP_TOL);
     let mut merged: Vec<Vec<usize>> = keep.iter().map(|&i| active[i].clone()).collect();
     for i in 0..verts.len() {
-        if owner[i] == usize::MAX {
-            let j = (0..keep.len())
-                .min_by(|&a, &b| {
-                    let da = (&verts[keep[a]] - &verts[i]).amax();
-                    let db = (&verts[keep[b]] - &verts[i]).amax();
-                    da.total_cmp(&db)
-                })
-                .expect("a kept vertex");
-            merged[j].extend_from_slice(&active[i]);
+        if keep[owner[i]] != i {
+            merged[owner[i]].extend_from_slice(&active[i]);
         }
     }
     for m in &mut merged {
@@ -457,4 +489,39 @@ pub(super) fn one_d_dual(
         vertices,
     };
     (hull, merged)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nearest_kept_matches_a_full_scan() {
+        // clusters of near points, a chain (each within tol of the next, its end not within
+        // tol of the first) and lone points, in a fixed pseudo-random order
+        let tol = 1e-9;
+        let mut pts: Vec<DVector<f64>> = Vec::new();
+        for k in 0..60 {
+            let base = [(k as f64 * 0.37).sin(), (k as f64 * 0.91).cos()];
+            for j in 0..(k % 4) {
+                let e = (j as f64) * 0.6e-9;
+                pts.push(DVector::from_column_slice(&[base[0] + e, base[1] - e]));
+            }
+        }
+        let keep = first_of_duplicates(&pts, tol);
+        let owner = nearest_kept(&pts, &keep, tol);
+        for (i, p) in pts.iter().enumerate() {
+            let full = (0..keep.len())
+                .min_by(|&a, &b| {
+                    let da = (&pts[keep[a]] - p).amax();
+                    let db = (&pts[keep[b]] - p).amax();
+                    da.total_cmp(&db)
+                })
+                .unwrap();
+            assert_eq!(owner[i], full, "point {i}");
+        }
+        assert!(keep.len() < pts.len() && keep.iter().all(|&k| keep[owner[k]] == k));
+        // the chain's end is farther than tol from every kept point: the full scan is taken
+        assert!((0..pts.len()).any(|i| (&pts[keep[owner[i]]] - &pts[i]).amax() > tol));
+    }
 }

@@ -83,10 +83,6 @@ const PARALLEL_DD: f64 = 1e-24;
 /// tight along it.
 const RAY_TIGHT: f64 = 1e-11;
 
-/// From this many rows on, the walk forms A·V with the blocked matrix product (measured:
-/// slower than the per-row loops on the rounded fixtures' 15–200 rows, faster on 3673).
-const BLOCKED_ROWS: usize = 256;
-
 /// The walk stops with [`PolytopeError::TooLarge`] beyond this many vertices.
 pub const MAX_PIVOT_VERTICES: usize = 2_000_000;
 
@@ -94,9 +90,8 @@ pub const MAX_PIVOT_VERTICES: usize = 2_000_000;
 pub(super) struct Rows {
     q: usize,
     a: Vec<f64>,
-    /// The rows as a column-major m × q matrix: A·v for all rows at once goes through the
-    /// blocked matrix kernels, which the per-row loops of a walk with thousands of rows spent
-    /// most of their time without.
+    /// The rows as a column-major m × q matrix: A·v for all rows at once is q axpys down its
+    /// columns, with independent lanes instead of a reduction chain per row.
     a_cm: DMatrix<f64>,
     /// ‖aᵢ‖₁ of every row.
     l1: Vec<f64>,
@@ -162,33 +157,14 @@ impl Rows {
     fn slack(&self, i: usize, x: &[Dd]) -> Dd {
         Dd::from(self.b[i]) - self.dot(i, x)
     }
-    /// f64 aᵢ·x and its error bound (x given by its leading parts).
-    fn dot_f64(&self, i: usize, x: &[f64]) -> (f64, f64) {
-        let (mut s, mut m) = (0.0, 0.0);
-        for (a, xj) in self.row(i).iter().zip(x) {
-            let p = a * xj;
-            s += p;
-            m += p.abs();
-        }
-        (s, self.gamma * m)
-    }
-    /// The f64 slack bᵢ − aᵢ·x and a bound of its error (x's own rounding, |x.lo| ≤ ε|x.hi|,
-    /// is inside the margin of gamma).
-    fn slack_f64(&self, i: usize, xf: &[f64]) -> (f64, f64) {
-        let (ax, es) = self.dot_f64(i, xf);
-        (self.b[i] - ax, es + self.gamma * self.b[i].abs())
-    }
     /// A·V in f64 for the columns of V (q × k), with error bounds gamma·‖aᵢ‖₁·‖vⱼ‖_∞: any
-    /// summation order (the kernels' blocking, fused multiply-adds) is within
-    /// γ_q = q·u/(1 − q·u) of Σ|aᵢₖvₖ| ≤ ‖aᵢ‖₁‖v‖_∞, and gamma is more than twice γ_q. The
+    /// summation order is within γ_q = q·u/(1 − q·u) of Σ|aᵢₖvₖ| ≤ ‖aᵢ‖₁‖v‖_∞, and gamma is
+    /// more than twice γ_q (the margin also holds V's own rounding, |v.lo| ≤ ε|v.hi|). The
     /// looser bound (against |A|·|V|) costs a second product nothing, and only decides which
     /// rows, already within rounding of zero, are looked at exactly.
     fn products(&self, v: &DMatrix<f64>) -> (DMatrix<f64>, Vec<f64>) {
         let vmax = v.column_iter().map(|c| c.amax() * self.gamma).collect();
-        if self.len() >= BLOCKED_ROWS {
-            return (&self.a_cm * v, vmax);
-        }
-        // few rows: axpys down the columns of A (independent lanes, no reduction chains)
+        // axpys down the columns of A (independent lanes, no reduction chains)
         let (m, q, k) = (self.len(), self.q, v.ncols());
         let mut p = DMatrix::zeros(m, k);
         let a = self.a_cm.as_slice();
@@ -205,24 +181,19 @@ impl Rows {
         }
         (p, vmax)
     }
-    /// [`Rows::slack_f64`] of every row at x.
+    /// The f64 slack bᵢ − aᵢ·x of every row at x (given by its leading parts) and a bound of
+    /// its error.
     fn slacks_f64(&self, x: &[Dd]) -> Vec<(f64, f64)> {
-        if self.len() < BLOCKED_ROWS {
-            let xf: Vec<f64> = x.iter().map(|v| v.hi).collect();
-            return (0..self.len()).map(|i| self.slack_f64(i, &xf)).collect();
-        }
         let xf = DMatrix::from_iterator(self.q, 1, x.iter().map(|v| v.hi));
         let (ax, g) = self.products(&xf);
-        (0..self.len())
-            .map(|i| {
-                (
-                    self.b[i] - ax[i],
-                    g[0] * self.l1[i] + self.gamma * self.b[i].abs(),
-                )
-            })
+        let g = g[0];
+        ax.as_slice()
+            .iter()
+            .zip(&self.b)
+            .zip(&self.l1)
+            .map(|((ax, b), l1)| (b - ax, g * l1 + self.gamma * b.abs()))
             .collect()
     }
-    /// The active rows at x, or None if x violates a row.
     /// Row i at x, from its f64 slack s (error bound e) and, when that cannot decide, exactly.
     fn standing(&self, i: usize, x: &[Dd], s: f64, e: f64) -> Standing {
         let tol = self.tol[i];
@@ -249,7 +220,16 @@ impl Rows {
     /// [`Rows::active_if_feasible`] at a basic solution x of the rows `on` (sorted): those
     /// are active by construction, so f64 not deciding them costs no exact slack.
     fn active_if_feasible_on(&self, x: &[Dd], on: &[usize]) -> Option<ActiveAndSlacks> {
-        let slacks = self.slacks_f64(x);
+        self.active_given(x, self.slacks_f64(x), on)
+    }
+    /// [`Rows::active_if_feasible_on`] with the f64 slacks at x (and their error bounds)
+    /// given.
+    fn active_given(
+        &self,
+        x: &[Dd],
+        slacks: Vec<(f64, f64)>,
+        on: &[usize],
+    ) -> Option<ActiveAndSlacks> {
         let mut act = Vec::with_capacity(self.q);
         let mut next = on.iter().peekable();
         for (i, &(s, e)) in slacks.iter().enumerate() {
@@ -269,6 +249,35 @@ impl Rows {
             }
         }
         Some((act, slacks))
+    }
+    /// The f64 slacks at y = x + t·d from those at x (`at_x`, with error bounds) and aᵢ·d
+    /// (`along`, error bound `g`·‖aᵢ‖₁), in O(m) instead of the O(q·m) of a fresh product.
+    /// The bound adds to x's: t times aᵢ·d's error and the rounding of t to f64 (ε|t·aᵢ·d|),
+    /// the rounding of the update itself (a product and a difference, 3ε of its terms), and
+    /// the double-double rounding of y's coordinates (4ε²·‖aᵢ‖₁(‖x‖_∞ + |t|‖d‖_∞)).
+    fn slacks_moved(
+        &self,
+        at_x: &[(f64, f64)],
+        along: &[f64],
+        g: f64,
+        t: Dd,
+        x: &[Dd],
+    ) -> Vec<(f64, f64)> {
+        let eps = f64::EPSILON;
+        let tf = t.hi;
+        let ta = tf.abs() * (1.0 + 2.0 * eps);
+        let xmax = x.iter().fold(0.0_f64, |m, v| m.max(v.hi.abs()));
+        let coords = 4.0 * eps * eps * (xmax + ta * g / self.gamma);
+        at_x.iter()
+            .zip(along)
+            .zip(&self.l1)
+            .map(|((&(s, e), &rd), &l1)| {
+                let sy = s - tf * rd;
+                let ey =
+                    e + ta * (g * l1 + 4.0 * eps * rd.abs()) + 3.0 * eps * sy.abs() + coords * l1;
+                (sy, ey)
+            })
+            .collect()
     }
     /// The exact solution of `M x = r`, M made of the rows `idx` and the extra f64 rows.
     fn solve(&self, idx: &[usize], extra: &[&[f64]], rhs: &[Dd]) -> Option<Vec<Dd>> {
@@ -482,15 +491,16 @@ pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> 
             if by_rows.contains_key(key.as_slice()) {
                 continue;
             }
-            let (ahead, alpha) = match line {
-                Some((x0, d, t)) => (along_line(&x0, &d, t), None),
+            let (ahead, alpha, step) = match line {
+                Some((x0, d, t)) => (along_line(&x0, &d, t), None, None),
                 None => {
                     let d = edge.exact.as_ref().expect("an exact edge");
                     let (s, rd) = hit
                         .exact
                         .unwrap_or_else(|| (rows.slack(hit.row, &verts[v]), rows.dot(hit.row, d)));
                     let s = if s.lt(0.0) { Dd::ZERO } else { s };
-                    (along_line(&verts[v], d, s.div(rd)), Some(rd))
+                    let t = s.div(rd);
+                    (along_line(&verts[v], d, t), Some(rd), col.map(|c| (c, t)))
                 }
             };
             if index.find(&ahead, &verts).is_some() {
@@ -503,12 +513,17 @@ pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> 
             // recomputes the coordinates as a basic solution too, so neither accumulates
             // rounding along a walk. Otherwise the vertex pays for its basic solution.
             let young = simple && age + 1 < PIVOTS_PER_FACTORISATION;
-            let chained = if young {
-                rows.active_if_feasible_on(&ahead, &key)
-                    .filter(|(act, _)| *act == key)
-                    .map(|(act, sl)| (ahead, act, sl))
-            } else {
-                None
+            let chained = match (young, step) {
+                (true, Some((c, t))) => {
+                    // the slacks at the far end follow from those at v and A·d, O(m)
+                    let sl = slack_at_v.as_deref().expect("the slacks at the vertex");
+                    let along_d = &along.as_slice()[c * m..(c + 1) * m];
+                    let moved = rows.slacks_moved(sl, along_d, along_err[c], t, &verts[v]);
+                    rows.active_given(&ahead, moved, &key)
+                        .filter(|(act, _)| *act == key)
+                        .map(|(act, sl)| (ahead, act, sl))
+                }
+                _ => None,
             };
             let (y, act, y_slacks, pivot) = match chained {
                 Some((y, act, sl)) => (y, act, sl, true),
