@@ -83,6 +83,10 @@ const PARALLEL_DD: f64 = 1e-24;
 /// tight along it.
 const RAY_TIGHT: f64 = 1e-11;
 
+/// Rows are read in blocks of this many by the passes over all rows (products, ratio tests,
+/// active rows): a block is decided by one test, or summed in registers, that vectorises.
+const ROW_BLOCK: usize = 8;
+
 /// The walk stops with [`PolytopeError::TooLarge`] beyond this many vertices.
 pub const MAX_PIVOT_VERTICES: usize = 2_000_000;
 
@@ -173,8 +177,26 @@ impl Rows {
             .chunks_exact_mut(m)
             .zip(v.as_slice().chunks_exact(q))
         {
+            // blocks of rows, each summed over A's columns in registers: one write per row
+            // instead of q read-modify-writes
+            let mut blocks = out.chunks_exact_mut(ROW_BLOCK);
+            for (block, o) in blocks.by_ref().enumerate() {
+                let first = block * ROW_BLOCK;
+                let mut acc = [0.0; ROW_BLOCK];
+                for (a_k, &x) in a.chunks_exact(m).zip(col) {
+                    let a_k: &[f64; ROW_BLOCK] =
+                        a_k[first..first + ROW_BLOCK].try_into().expect("a block");
+                    for (s, &aik) in acc.iter_mut().zip(a_k) {
+                        *s += aik * x;
+                    }
+                }
+                let o: &mut [f64; ROW_BLOCK] = o.try_into().expect("a block");
+                *o = acc;
+            }
+            let rest = blocks.into_remainder();
+            let first = m - rest.len();
             for (a_k, &x) in a.chunks_exact(m).zip(col) {
-                for (o, &aik) in out.iter_mut().zip(a_k) {
+                for (o, &aik) in rest.iter_mut().zip(&a_k[first..]) {
                     *o += aik * x;
                 }
             }
@@ -232,20 +254,38 @@ impl Rows {
     ) -> Option<ActiveAndSlacks> {
         let mut act = Vec::with_capacity(self.q);
         let mut next = on.iter().peekable();
-        for (i, &(s, e)) in slacks.iter().enumerate() {
-            let basic = next.next_if(|&&r| r == i).is_some();
-            let tol = self.tol[i];
-            if s - e > tol {
+        let tols = &self.tol[..slacks.len()];
+        // most rows are certainly inactive: blocks of them are passed over by one test each,
+        // which vectorises
+        for (block, (sl, tl)) in slacks
+            .chunks(ROW_BLOCK)
+            .zip(tols.chunks(ROW_BLOCK))
+            .enumerate()
+        {
+            let first = block * ROW_BLOCK;
+            let next_on = next.peek().is_some_and(|&&r| r < first + sl.len());
+            let all_inactive = sl
+                .iter()
+                .zip(tl)
+                .fold(true, |all, (&(s, e), &tol)| all & (s - e > tol));
+            if all_inactive && !next_on {
                 continue;
             }
-            if basic && s + e >= -tol {
-                act.push(i);
-                continue;
-            }
-            match self.standing(i, x, s, e) {
-                Standing::Inactive => {}
-                Standing::Active => act.push(i),
-                Standing::Violated => return None,
+            for (k, (&(s, e), &tol)) in sl.iter().zip(tl).enumerate() {
+                let i = first + k;
+                let basic = next.next_if(|&&r| r == i).is_some();
+                if s - e > tol {
+                    continue;
+                }
+                if basic && s + e >= -tol {
+                    act.push(i);
+                    continue;
+                }
+                match self.standing(i, x, s, e) {
+                    Standing::Inactive => {}
+                    Standing::Active => act.push(i),
+                    Standing::Violated => return None,
+                }
             }
         }
         Some((act, slacks))
@@ -1020,19 +1060,38 @@ fn first_hit(
     let (l1, slacks) = (&rows.l1[..m], &slacks[..m]);
     let mut upper = f64::INFINITY;
     cands.clear();
-    for i in 0..m {
-        let (rd, erd, (s, es)) = (along[i], g * l1[i], slacks[i]);
+    let passed = |rd: f64, l1: f64, (s, es): (f64, f64), upper: f64| {
+        let erd = g * l1;
         let decided = (rd > erd) & (s > es);
         let away = rd < -erd;
         let beyond = decided & ((s - es) * lo_f > upper * (rd + erd) * widen);
-        if away | beyond || skip.contains(&i) {
+        away | beyond
+    };
+    for first in (0..m).step_by(ROW_BLOCK) {
+        let end = (first + ROW_BLOCK).min(m);
+        // a block of rows all beyond the bound or moving away is passed over by one test,
+        // which vectorises; the others are read one by one, updating the bound
+        let block = along[first..end]
+            .iter()
+            .zip(&l1[first..end])
+            .zip(&slacks[first..end]);
+        if block.fold(true, |all, ((&rd, &l1), &sl)| {
+            all & passed(rd, l1, sl, upper)
+        }) {
             continue;
         }
-        if decided {
-            upper = upper.min((s + es) / (rd - erd) * hi_f);
+        for i in first..end {
+            if passed(along[i], l1[i], slacks[i], upper) || skip.contains(&i) {
+                continue;
+            }
+            let (rd, erd, (s, es)) = (along[i], g * l1[i], slacks[i]);
+            let decided = (rd > erd) & (s > es);
+            if decided {
+                upper = upper.min((s + es) / (rd - erd) * hi_f);
+            }
+            // sign of aᵢ·d or of the slack undecided in f64: always looked at exactly
+            cands.push((i, decided));
         }
-        // sign of aᵢ·d or of the slack undecided in f64: always looked at exactly
-        cands.push((i, decided));
     }
     cands.retain(|&(i, decided)| {
         let (rd, erd, (s, es)) = (along[i], g * l1[i], slacks[i]);

@@ -5,7 +5,7 @@
 //! came from into a cluster of exact vertices 1e-11 to 1e-5 apart. The polar hull's f64
 //! orientation tests cannot resolve those clusters: its attempt fails its checks, and the
 //! walk of [`super::pivot`] answers. On the 24 rounded fixtures the failed attempt was 15–20 %
-//! of the time. This test costs two decimal round trips per number.
+//! of the time. This test costs one shortest decimal form per number.
 //!
 //! Rows with few digits (boxes, cross-polytopes, integer data) are kept on the polar path:
 //! their degeneracy is exact, which the polar hull handles and the walk pays for.
@@ -19,11 +19,14 @@ const ROUNDED_DIGITS: usize = 12;
 /// A number that survives a round trip through this many digits is "nice" (0.5, 3, 0.125).
 const NICE_DIGITS: usize = 5;
 
-/// Does x survive printing with `digits` significant digits?
-fn round_trips(x: f64, digits: usize) -> bool {
-    format!("{:.*e}", digits - 1, x)
-        .parse::<f64>()
-        .is_ok_and(|y| y == x)
+/// The significant digits of the shortest decimal that reads back as x. x survives printing
+/// with d digits exactly when this is at most d: the d-digit decimal nearest x is at least
+/// as close as any other. The shortest form (`{:e}`) is a fast path of the formatter, where
+/// a fixed precision takes its slow exact one.
+fn significant_digits(x: f64) -> usize {
+    let s = format!("{:e}", x.abs());
+    let mantissa = s.split('e').next().unwrap_or("");
+    mantissa.bytes().filter(u8::is_ascii_digit).count()
 }
 
 /// Every number of the row normals has at most [`ROUNDED_DIGITS`] significant digits, and at
@@ -36,11 +39,12 @@ pub(super) fn looks_rounded(h: &HRep) -> bool {
         if x == 0.0 {
             continue;
         }
-        if !round_trips(x, ROUNDED_DIGITS) {
+        let digits = significant_digits(x);
+        if digits > ROUNDED_DIGITS {
             return false;
         }
         nonzero += 1;
-        if !round_trips(x, NICE_DIGITS) {
+        if digits > NICE_DIGITS {
             long += 1;
         }
     }
@@ -78,5 +82,40 @@ mod tests {
             &[1.0, 1.0, 0.5, 0.5],
         );
         assert!(!looks_rounded(&square));
+    }
+
+    #[test]
+    fn significant_digits_agree_with_round_trips_at_every_precision() {
+        // the definition: x survives printing with d significant digits
+        let round_trips = |x: f64, d: usize| {
+            format!("{:.*e}", d - 1, x)
+                .parse::<f64>()
+                .is_ok_and(|y| y == x)
+        };
+        let mut xs = vec![
+            1.0,
+            0.5,
+            3.0,
+            0.125,
+            1e-300,
+            123456789.0,
+            0.1 + 0.2,
+            1.0 / 3.0,
+        ];
+        for k in 1..400 {
+            let x = (k as f64 * 0.618_033_988_749_894_9).fract() * 10f64.powi(k % 13 - 6);
+            xs.push(x);
+            xs.push(format!("{x:.8e}").parse().unwrap());
+            xs.push(-format!("{x:.3e}").parse::<f64>().unwrap());
+        }
+        for &x in xs.iter().filter(|x| **x != 0.0) {
+            for d in 1..=17 {
+                assert_eq!(
+                    significant_digits(x) <= d,
+                    round_trips(x, d),
+                    "{x:e} at {d} digits"
+                );
+            }
+        }
     }
 }
