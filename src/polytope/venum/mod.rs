@@ -22,6 +22,7 @@ mod implicit;
 mod pivot;
 mod rescale;
 mod rounded;
+mod wide;
 
 use super::affine::{orthonormal_complement, AffineFrame};
 use super::canonical::Canonical;

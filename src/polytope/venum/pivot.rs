@@ -59,6 +59,7 @@
 
 use super::canonical_inner;
 use super::dd::Dd;
+use super::wide::twin;
 use crate::polytope::error::{PolytopeError, Result};
 use crate::polytope::hrep::HRep;
 use nalgebra::{DMatrix, DVector};
@@ -161,12 +162,16 @@ impl Rows {
     fn slack(&self, i: usize, x: &[Dd]) -> Dd {
         Dd::from(self.b[i]) - self.dot(i, x)
     }
-    /// A·V in f64 for the columns of V (q × k), with error bounds gamma·‖aᵢ‖₁·‖vⱼ‖_∞: any
-    /// summation order is within γ_q = q·u/(1 − q·u) of Σ|aᵢₖvₖ| ≤ ‖aᵢ‖₁‖v‖_∞, and gamma is
-    /// more than twice γ_q (the margin also holds V's own rounding, |v.lo| ≤ ε|v.hi|). The
-    /// looser bound (against |A|·|V|) costs a second product nothing, and only decides which
-    /// rows, already within rounding of zero, are looked at exactly.
-    fn products(&self, v: &DMatrix<f64>) -> (DMatrix<f64>, Vec<f64>) {
+    twin! {
+        /// A·V in f64 for the columns of V (q × k), with error bounds gamma·‖aᵢ‖₁·‖vⱼ‖_∞: any
+        /// summation order is within γ_q = q·u/(1 − q·u) of Σ|aᵢₖvₖ| ≤ ‖aᵢ‖₁‖v‖_∞, and gamma is
+        /// more than twice γ_q (the margin also holds V's own rounding, |v.lo| ≤ ε|v.hi|). The
+        /// looser bound (against |A|·|V|) costs a second product nothing, and only decides which
+        /// rows, already within rounding of zero, are looked at exactly.
+        fn products(&self, v: &DMatrix<f64>) -> (DMatrix<f64>, Vec<f64>) = products_portable;
+    }
+    #[inline(always)]
+    fn products_portable(&self, v: &DMatrix<f64>) -> (DMatrix<f64>, Vec<f64>) {
         let vmax = v.column_iter().map(|c| c.amax() * self.gamma).collect();
         // axpys down the columns of A (independent lanes, no reduction chains)
         let (m, q, k) = (self.len(), self.q, v.ncols());
@@ -203,11 +208,15 @@ impl Rows {
         }
         (p, vmax)
     }
-    /// The f64 slack bᵢ − aᵢ·x of every row at x (given by its leading parts) and a bound of
-    /// its error.
-    fn slacks_f64(&self, x: &[Dd]) -> Vec<(f64, f64)> {
+    twin! {
+        /// The f64 slack bᵢ − aᵢ·x of every row at x (given by its leading parts) and a bound of
+        /// its error.
+        fn slacks_f64(&self, x: &[Dd]) -> Vec<(f64, f64)> = slacks_f64_portable;
+    }
+    #[inline(always)]
+    fn slacks_f64_portable(&self, x: &[Dd]) -> Vec<(f64, f64)> {
         let xf = DMatrix::from_iterator(self.q, 1, x.iter().map(|v| v.hi));
-        let (ax, g) = self.products(&xf);
+        let (ax, g) = self.products_portable(&xf);
         let g = g[0];
         ax.as_slice()
             .iter()
@@ -244,9 +253,18 @@ impl Rows {
     fn active_if_feasible_on(&self, x: &[Dd], on: &[usize]) -> Option<ActiveAndSlacks> {
         self.active_given(x, self.slacks_f64(x), on)
     }
-    /// [`Rows::active_if_feasible_on`] with the f64 slacks at x (and their error bounds)
-    /// given.
-    fn active_given(
+    twin! {
+        /// [`Rows::active_if_feasible_on`] with the f64 slacks at x (and their error bounds)
+        /// given.
+        fn active_given(
+            &self,
+            x: &[Dd],
+            slacks: Vec<(f64, f64)>,
+            on: &[usize]
+        ) -> Option<ActiveAndSlacks> = active_given_portable;
+    }
+    #[inline(always)]
+    fn active_given_portable(
         &self,
         x: &[Dd],
         slacks: Vec<(f64, f64)>,
@@ -290,12 +308,23 @@ impl Rows {
         }
         Some((act, slacks))
     }
-    /// The f64 slacks at y = x + t·d from those at x (`at_x`, with error bounds) and aᵢ·d
-    /// (`along`, error bound `g`·‖aᵢ‖₁), in O(m) instead of the O(q·m) of a fresh product.
-    /// The bound adds to x's: t times aᵢ·d's error and the rounding of t to f64 (ε|t·aᵢ·d|),
-    /// the rounding of the update itself (a product and a difference, 3ε of its terms), and
-    /// the double-double rounding of y's coordinates (4ε²·‖aᵢ‖₁(‖x‖_∞ + |t|‖d‖_∞)).
-    fn slacks_moved(
+    twin! {
+        /// The f64 slacks at y = x + t·d from those at x (`at_x`, with error bounds) and aᵢ·d
+        /// (`along`, error bound `g`·‖aᵢ‖₁), in O(m) instead of the O(q·m) of a fresh product.
+        /// The bound adds to x's: t times aᵢ·d's error and the rounding of t to f64 (ε|t·aᵢ·d|),
+        /// the rounding of the update itself (a product and a difference, 3ε of its terms), and
+        /// the double-double rounding of y's coordinates (4ε²·‖aᵢ‖₁(‖x‖_∞ + |t|‖d‖_∞)).
+        fn slacks_moved(
+            &self,
+            at_x: &[(f64, f64)],
+            along: &[f64],
+            g: f64,
+            t: Dd,
+            x: &[Dd]
+        ) -> Vec<(f64, f64)> = slacks_moved_portable;
+    }
+    #[inline(always)]
+    fn slacks_moved_portable(
         &self,
         at_x: &[(f64, f64)],
         along: &[f64],
@@ -318,6 +347,76 @@ impl Rows {
                 (sy, ey)
             })
             .collect()
+    }
+    twin! {
+        /// The scan of [`first_hit`]: into `cands`, the rows that may stop the move (with
+        /// whether f64 decided them).
+        fn stopping_rows(
+            &self,
+            along: &[f64],
+            g: f64,
+            slacks: &[(f64, f64)],
+            skip: &[usize],
+            cands: &mut Vec<(usize, bool)>
+        ) -> () = stopping_rows_portable;
+    }
+    #[inline(always)]
+    fn stopping_rows_portable(
+        &self,
+        along: &[f64],
+        g: f64,
+        slacks: &[(f64, f64)],
+        skip: &[usize],
+        cands: &mut Vec<(usize, bool)>,
+    ) {
+        let lo_f = 1.0 - 4.0 * f64::EPSILON;
+        let hi_f = 1.0 + 4.0 * f64::EPSILON;
+        let widen = 1.0 + 8.0 * f64::EPSILON;
+        // one pass: a running upper bound of t (the smallest (s + es)/(rd − erd) so far, each a
+        // bound of the exact smallest t), and the rows whose lower bound reaches it when they are
+        // read, filtered again by the final bound. Most rows are certainly beyond the bound or
+        // moving away, which one well-predicted branch decides by multiplications.
+        let m = along.len();
+        let (l1, slacks) = (&self.l1[..m], &slacks[..m]);
+        let mut upper = f64::INFINITY;
+        cands.clear();
+        let passed = |rd: f64, l1: f64, (s, es): (f64, f64), upper: f64| {
+            let erd = g * l1;
+            let decided = (rd > erd) & (s > es);
+            let away = rd < -erd;
+            let beyond = decided & ((s - es) * lo_f > upper * (rd + erd) * widen);
+            away | beyond
+        };
+        for first in (0..m).step_by(ROW_BLOCK) {
+            let end = (first + ROW_BLOCK).min(m);
+            // a block of rows all beyond the bound or moving away is passed over by one test,
+            // which vectorises; the others are read one by one, updating the bound
+            let block = along[first..end]
+                .iter()
+                .zip(&l1[first..end])
+                .zip(&slacks[first..end]);
+            if block.fold(true, |all, ((&rd, &l1), &sl)| {
+                all & passed(rd, l1, sl, upper)
+            }) {
+                continue;
+            }
+            for i in first..end {
+                if passed(along[i], l1[i], slacks[i], upper) || skip.contains(&i) {
+                    continue;
+                }
+                let (rd, erd, (s, es)) = (along[i], g * l1[i], slacks[i]);
+                let decided = (rd > erd) & (s > es);
+                if decided {
+                    upper = upper.min((s + es) / (rd - erd) * hi_f);
+                }
+                // sign of aᵢ·d or of the slack undecided in f64: always looked at exactly
+                cands.push((i, decided));
+            }
+        }
+        cands.retain(|&(i, decided)| {
+            let (rd, erd, (s, es)) = (along[i], g * l1[i], slacks[i]);
+            !decided || (s - es) / (rd + erd) * lo_f <= upper
+        });
     }
     /// The exact solution of `M x = r`, M made of the rows `idx` and the extra f64 rows.
     fn solve(&self, idx: &[usize], extra: &[&[f64]], rhs: &[Dd]) -> Option<Vec<Dd>> {
@@ -1049,54 +1148,7 @@ fn first_hit(
     cands: &mut Vec<(usize, bool)>,
     exact: impl Fn(usize) -> (Dd, Dd),
 ) -> Option<Hit> {
-    let lo_f = 1.0 - 4.0 * f64::EPSILON;
-    let hi_f = 1.0 + 4.0 * f64::EPSILON;
-    let widen = 1.0 + 8.0 * f64::EPSILON;
-    // one pass: a running upper bound of t (the smallest (s + es)/(rd − erd) so far, each a
-    // bound of the exact smallest t), and the rows whose lower bound reaches it when they are
-    // read, filtered again by the final bound. Most rows are certainly beyond the bound or
-    // moving away, which one well-predicted branch decides by multiplications.
-    let m = along.len();
-    let (l1, slacks) = (&rows.l1[..m], &slacks[..m]);
-    let mut upper = f64::INFINITY;
-    cands.clear();
-    let passed = |rd: f64, l1: f64, (s, es): (f64, f64), upper: f64| {
-        let erd = g * l1;
-        let decided = (rd > erd) & (s > es);
-        let away = rd < -erd;
-        let beyond = decided & ((s - es) * lo_f > upper * (rd + erd) * widen);
-        away | beyond
-    };
-    for first in (0..m).step_by(ROW_BLOCK) {
-        let end = (first + ROW_BLOCK).min(m);
-        // a block of rows all beyond the bound or moving away is passed over by one test,
-        // which vectorises; the others are read one by one, updating the bound
-        let block = along[first..end]
-            .iter()
-            .zip(&l1[first..end])
-            .zip(&slacks[first..end]);
-        if block.fold(true, |all, ((&rd, &l1), &sl)| {
-            all & passed(rd, l1, sl, upper)
-        }) {
-            continue;
-        }
-        for i in first..end {
-            if passed(along[i], l1[i], slacks[i], upper) || skip.contains(&i) {
-                continue;
-            }
-            let (rd, erd, (s, es)) = (along[i], g * l1[i], slacks[i]);
-            let decided = (rd > erd) & (s > es);
-            if decided {
-                upper = upper.min((s + es) / (rd - erd) * hi_f);
-            }
-            // sign of aᵢ·d or of the slack undecided in f64: always looked at exactly
-            cands.push((i, decided));
-        }
-    }
-    cands.retain(|&(i, decided)| {
-        let (rd, erd, (s, es)) = (along[i], g * l1[i], slacks[i]);
-        !decided || (s - es) / (rd + erd) * lo_f <= upper
-    });
+    rows.stopping_rows(along, g, slacks, skip, cands);
     if let [(row, true)] = cands.as_slice() {
         return Some(Hit {
             row: *row,
