@@ -1280,6 +1280,39 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_avx2_twins_compute_the_same_numbers() {
+        // 37 rows (four full blocks and a remainder) in 5-D, and three directions
+        let (m, q) = (37, 5);
+        let a: Vec<f64> = (0..m * q)
+            .map(|k| ((k as f64) * 0.731).sin() * 10f64.powi((k % 5) as i32 - 2))
+            .collect();
+        let b: Vec<f64> = (0..m).map(|i| 1.0 + (i as f64 * 0.37).cos()).collect();
+        let rows = Rows::new(a, b, q, 1.0);
+        let v = DMatrix::from_fn(q, 3, |i, j| ((i * 3 + j) as f64 * 1.9).cos());
+        let (p, g) = rows.products(&v);
+        let (pp, gp) = rows.products_portable(&v);
+        assert!(p
+            .iter()
+            .zip(pp.iter())
+            .all(|(x, y)| x.to_bits() == y.to_bits()));
+        assert_eq!(g, gp);
+        let x: Vec<Dd> = (0..q).map(|j| Dd::from(0.1 * j as f64)).collect();
+        let s = rows.slacks_f64(&x);
+        assert_eq!(s, rows.slacks_f64_portable(&x));
+        let t = Dd::from(0.25);
+        let along = &p.as_slice()[..m];
+        assert_eq!(
+            rows.slacks_moved(&s, along, g[0], t, &x),
+            rows.slacks_moved_portable(&s, along, g[0], t, &x)
+        );
+        let (mut c1, mut c2) = (Vec::new(), Vec::new());
+        rows.stopping_rows(along, g[0], &s, &[], &mut c1);
+        rows.stopping_rows_portable(along, g[0], &s, &[], &mut c2);
+        assert_eq!(c1, c2);
+        assert!(!c1.is_empty(), "a direction meets some row");
+    }
+
+    #[test]
     fn basic_solutions_are_double_double_accurate() {
         let a: Vec<f64> = (0..16)
             .map(|k| (k as f64 * 1.37).sin() * 3.0 + if k % 5 == 0 { 4.0 } else { 0.0 })
