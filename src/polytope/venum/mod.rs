@@ -16,6 +16,7 @@
 //! it, R the distance from c to the farthest vertex; the rows are rescaled to max |bᵢ| = 1
 //! first, so R is of order 1 unless the set is very thin.
 
+mod centre;
 mod dd;
 mod dual;
 mod implicit;
@@ -239,10 +240,21 @@ pub(super) fn step(h: &HRep, exact: Option<&HRep>) -> Result<Step> {
     }
     let mut c = vec![0.0; q + 1];
     c[q] = -1.0;
-    let (y, t) = match solve(None, &c, &a, &b, &DMatrix::zeros(0, q + 1), &[])? {
-        LpStatus::Optimal { x, .. } => (DVector::from_column_slice(&x[..q]), x[q]),
-        LpStatus::Unbounded => return Err(PolytopeError::Unbounded),
-        LpStatus::Infeasible => return Ok(Step::Empty),
+    // visibly rounded rows go to the walk, which needs only a point well inside the set: the
+    // active-set method of `centre` gives one, and its radius, computed from the rows, shows
+    // the set neither empty nor thin; anything less clear is left to the LP
+    let walked = h.n_eq() == 0 && exact.is_some_and(|e| e.dim() == q && rounded::looks_rounded(e));
+    let fast = walked
+        .then(|| centre::interior_point(&rows, q))
+        .flatten()
+        .filter(|&(_, r)| r > CENTRE_RADIUS);
+    let (y, t) = match fast {
+        Some(found) => found,
+        None => match solve(None, &c, &a, &b, &DMatrix::zeros(0, q + 1), &[])? {
+            LpStatus::Optimal { x, .. } => (DVector::from_column_slice(&x[..q]), x[q]),
+            LpStatus::Unbounded => return Err(PolytopeError::Unbounded),
+            LpStatus::Infeasible => return Ok(Step::Empty),
+        },
     };
     if t < -LP_TOL {
         return Ok(Step::Empty);
@@ -253,6 +265,11 @@ pub(super) fn step(h: &HRep, exact: Option<&HRep>) -> Result<Step> {
     let exact = exact.filter(|_| h.n_eq() == 0);
     dual_hull(h, &frame, &rows, &y, q, scale, exact).map(|c| Step::Done(Box::new(c)))
 }
+
+/// The radius (relative to the set's scale) above which the active-set interior point is
+/// taken without the Chebyshev LP: a hundred times [`FLAT_TOL`], so the set is certainly
+/// neither empty nor thin.
+const CENTRE_RADIUS: f64 = 100.0 * FLAT_TOL;
 
 pub(super) fn point(n: usize, frame: AffineFrame) -> Canonical {
     let x0 = frame.origin.clone();
