@@ -149,6 +149,7 @@ pub(super) fn spans_flat(idx: &[usize], verts: &[DVector<f64>], q: usize) -> boo
     rank_at_least(diffs.chunks_exact(q), q, q - 1)
 }
 
+#[allow(clippy::too_many_arguments)]
 pub(super) fn dual_hull(
     h: &HRep,
     frame: &AffineFrame,
@@ -157,6 +158,7 @@ pub(super) fn dual_hull(
     q: usize,
     scale: f64,
     exact: Option<&HRep>,
+    rounded: bool,
 ) -> Result<Canonical> {
     // dual points, with duplicate rows removed (keep the first of each)
     let mut order: Vec<usize> = (0..rows.len()).collect();
@@ -233,8 +235,8 @@ pub(super) fn dual_hull(
     // the rows themselves; if even that fails, the polar hull with coarser tolerances (and
     // the first one, when visibly rounded rows skipped it).
     let done = |r: (Vec<usize>, Vec<DVector<f64>>)| finish(h, frame, rows, r.0, r.1, scale);
-    // rows that are visibly rounded go to the walk first: the polar attempt would fail there
-    let rounded = exact.is_some_and(|e| e.dim() == q && super::rounded::looks_rounded(e));
+    // rows that are visibly rounded (`rounded`, with the user's rows in `exact`) go to the
+    // walk first: the polar attempt would fail there
     if !rounded {
         match attempt(DUAL_TOL_BOOSTS[0]) {
             Err(PolytopeError::Numerical(_)) => {}

@@ -263,7 +263,7 @@ pub(super) fn step(h: &HRep, exact: Option<&HRep>) -> Result<Step> {
         return implicit_equalities(&rows, q).map(Step::Thin);
     }
     let exact = exact.filter(|_| h.n_eq() == 0);
-    dual_hull(h, &frame, &rows, &y, q, scale, exact).map(|c| Step::Done(Box::new(c)))
+    dual_hull(h, &frame, &rows, &y, q, scale, exact, walked).map(|c| Step::Done(Box::new(c)))
 }
 
 /// The radius (relative to the set's scale) above which the active-set interior point is
