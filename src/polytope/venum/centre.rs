@@ -41,12 +41,8 @@ pub(super) fn interior_point(
     let mut z = DVector::zeros(n);
     z[q] = rows[first].2;
     let mut active = vec![first];
-    let lifted = |i: usize| {
-        let mut r = DVector::zeros(n);
-        r.rows_mut(0, q).copy_from(&rows[i].1);
-        r[q] = 1.0;
-        r
-    };
+    // (aᵢ, 1)·v for a row i and a point or direction v of the lifted space
+    let lifted = |i: usize, v: &DVector<f64>| rows[i].1.dot(&v.rows(0, q)) + v[q];
     let mut c = DVector::zeros(n);
     c[q] = 1.0;
     for _ in 0..STEPS_PER_VARIABLE * n {
@@ -72,12 +68,11 @@ pub(super) fn interior_point(
             // vertices, where many rows block at step 0, do not cycle)
             let mut best: Option<(f64, usize)> = None;
             for i in (0..m).filter(|i| !active.contains(i)) {
-                let a = lifted(i);
-                let rate = a.dot(&p);
+                let rate = lifted(i, &p);
                 if rate <= ZERO * p.norm() {
                     continue;
                 }
-                let step = ((rows[i].2 - a.dot(&z)) / rate).max(0.0);
+                let step = ((rows[i].2 - lifted(i, &z)) / rate).max(0.0);
                 if best.is_none_or(|(s, _)| step < s - ZERO) {
                     best = Some((step, i));
                 }

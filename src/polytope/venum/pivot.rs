@@ -528,7 +528,9 @@ pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> 
         .active_if_feasible(&start)
         .ok_or_else(|| PolytopeError::Numerical("the first vertex violates a row".into()))?;
     index.insert(&start, 0);
-    // simple vertices by their active rows (sorted)
+    // simple vertices by their active rows (sorted). The ridges below keep the walk from
+    // known far ends; these catch the rest, when a ridge shared by more than two vertices
+    // (a cluster degenerate within the active tolerance) has kept only two of them
     let mut by_rows: FxHashMap<Vec<usize>, usize> = FxHashMap::default();
     let mut ridges = Ridges::default();
     if act.len() == rows.q {
@@ -634,11 +636,7 @@ pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> 
                 Some((x0, d, t)) => (along_line(&x0, &d, t), None, None),
                 None => {
                     let d = edge.exact.as_ref().expect("an exact edge");
-                    let (s, rd) = hit
-                        .exact
-                        .unwrap_or_else(|| (rows.slack(hit.row, &verts[v]), rows.dot(hit.row, d)));
-                    let s = if s.lt(0.0) { Dd::ZERO } else { s };
-                    let t = s.div(rd);
+                    let (t, rd) = hit.step(|i| (rows.slack(i, &verts[v]), rows.dot(i, d)));
                     (along_line(&verts[v], d, t), Some(rd), col.map(|c| (c, t)))
                 }
             };
@@ -688,9 +686,10 @@ pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> 
                     limit: MAX_PIVOT_VERTICES,
                 });
             }
-            let pivoted = pivot
-                .then(|| pivot_edges(rows, &edges, j, entering, alpha))
-                .flatten()
+            // (a pivot leaves a simple vertex along an exact edge, whose aₖ·d the walk has)
+            let pivoted = alpha
+                .filter(|_| pivot)
+                .and_then(|alpha| pivot_edges(rows, &edges, j, entering, alpha))
                 .map(|e| (e, age + 1));
             index.insert(&y, id);
             if act.len() == rows.q {
@@ -754,8 +753,9 @@ impl Ridges {
     fn far_end(&self, v: usize, basis: &[usize], active: &[Vec<usize>]) -> Option<usize> {
         let ids = self.ends.get(&Self::hash(basis.iter().copied()))?;
         ids.iter()
+            .filter(|&&w| w != u32::MAX) // an empty slot
             .map(|&w| w as usize)
-            .filter(|&w| w != v && w < active.len())
+            .filter(|&w| w != v)
             .find(|&w| is_subset(basis, &active[w]))
     }
 }
@@ -901,17 +901,11 @@ const PIVOTS_PER_FACTORISATION: usize = 8;
 /// edge j left. With dᵢ the directions at the old vertex (aᵣ·dᵢ = −δᵣᵢ on its rows),
 /// dᵢ' = dᵢ − (a_k·dᵢ / a_k·d_j) d_j keeps aᵣ·dᵢ' = −δᵣᵢ on the new rows; the edge back along
 /// d_j becomes −d_j / a_k·d_j on edge j's rows. O(q²) double-double operations
-/// instead of a q × q factorisation and q solves. None when a_k·d_j is not positive (the row
+/// instead of a q × q factorisation and q solves. `alpha` is a_k·d_j (the ratio test has it).
+/// None when a_k·d_j is not positive (the row
 /// did not stop the move, so the rows are not what the walk assumed).
-fn pivot_edges(
-    rows: &Rows,
-    edges: &[Edge],
-    j: usize,
-    k: usize,
-    alpha: Option<Dd>,
-) -> Option<Vec<Edge>> {
+fn pivot_edges(rows: &Rows, edges: &[Edge], j: usize, k: usize, alpha: Dd) -> Option<Vec<Edge>> {
     let dj = edges[j].exact.as_ref()?;
-    let alpha = alpha.unwrap_or_else(|| rows.dot(k, dj));
     if !alpha.gt(0.0) {
         return None;
     }
@@ -1134,6 +1128,16 @@ struct Hit {
     exact: Option<(Dd, Dd)>,
 }
 
+impl Hit {
+    /// The exact step t = sᵢ / aᵢ·d to the row (0 from a point just outside it) and aᵢ·d,
+    /// from the test's numbers or else from `exact(i)` (row i's slack and aᵢ·d).
+    fn step(&self, exact: impl Fn(usize) -> (Dd, Dd)) -> (Dd, Dd) {
+        let (s, rd) = self.exact.unwrap_or_else(|| exact(self.row));
+        let s = if s.lt(0.0) { Dd::ZERO } else { s };
+        (s.div(rd), rd)
+    }
+}
+
 /// The row that stops a move x0 + t·d first (t ≥ 0), from aᵢ·d in f64 (`along`, error bound
 /// `g`·‖aᵢ‖₁) and the f64 slacks at x0, both computed beforehand (for all the edges at a
 /// vertex at once). When only one row remains and f64 decided it, it is the row, and no
@@ -1189,9 +1193,7 @@ fn ratio_test(rows: &Rows, x0: &[Dd], d: &[Dd], skip: &[usize]) -> Option<(usize
         &mut Vec::new(),
         exact,
     )?;
-    let (s, rd) = hit.exact.unwrap_or_else(|| exact(hit.row));
-    let s = if s.lt(0.0) { Dd::ZERO } else { s };
-    Some((hit.row, s.div(rd)))
+    Some((hit.row, hit.step(exact).0))
 }
 
 /// `k` independent rows among `idx` (greedy Gram–Schmidt on the unit rows, in order).
@@ -1280,7 +1282,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_avx2_twins_compute_the_same_numbers() {
+    fn the_avx2_twins_compute_the_same_numbers_within_their_error_bounds() {
         // 37 rows (four full blocks and a remainder) in 5-D, and three directions
         let (m, q) = (37, 5);
         let a: Vec<f64> = (0..m * q)
@@ -1299,7 +1301,8 @@ mod tests {
         let x: Vec<Dd> = (0..q).map(|j| Dd::from(0.1 * j as f64)).collect();
         let s = rows.slacks_f64(&x);
         assert_eq!(s, rows.slacks_f64_portable(&x));
-        let t = Dd::from(0.25);
+        // a long step, so the moved slacks' bound is mostly the step's error, not x's
+        let t = Dd::from(1000.0).div(Dd::from(3.0));
         let along = &p.as_slice()[..m];
         assert_eq!(
             rows.slacks_moved(&s, along, g[0], t, &x),
@@ -1310,6 +1313,25 @@ mod tests {
         rows.stopping_rows_portable(along, g[0], &s, &[], &mut c2);
         assert_eq!(c1, c2);
         assert!(!c1.is_empty(), "a direction meets some row");
+        // the error bounds hold against double-double: the products, the slacks at x, and
+        // the slacks moved to y = x + t·d
+        let d: Vec<Dd> = v.column(0).iter().map(|&x| Dd::from(x)).collect();
+        let y: Vec<Dd> = x.iter().zip(&d).map(|(&a, &b)| a + t * b).collect();
+        let moved = rows.slacks_moved(&s, along, g[0], t, &x);
+        for i in 0..m {
+            let ad = rows.dot(i, &d);
+            assert!(
+                (Dd::from(along[i]) - ad).hi.abs() <= g[0] * rows.l1[i],
+                "row {i}"
+            );
+            let sx = rows.slack(i, &x);
+            assert!((Dd::from(s[i].0) - sx).hi.abs() <= s[i].1, "row {i}");
+            let sy = rows.slack(i, &y);
+            assert!(
+                (Dd::from(moved[i].0) - sy).hi.abs() <= moved[i].1,
+                "row {i}"
+            );
+        }
     }
 
     #[test]
