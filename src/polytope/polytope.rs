@@ -73,7 +73,12 @@ impl Polytope {
 
     /// The box `lo ≤ x ≤ hi` (empty if some lo > hi; flat where lo = hi).
     pub fn boxed(lo: &[f64], hi: &[f64]) -> Result<Self> {
-        Ok(Self::from_hrep(HRep::boxed(lo, hi)?))
+        let h = HRep::boxed(lo, hi)?;
+        // a full-dimensional box is its own canonical form: no LP, no polar hull
+        Ok(match Canonical::of_box(lo, hi) {
+            Some(c) => Self::from_canonical(lo.len(), c),
+            None => Self::from_hrep(h),
+        })
     }
 
     /// The single point x.
