@@ -1,4 +1,5 @@
-//! An interior point for the walk without the interior-point LP.
+//! An interior point without the interior-point LP: near the Chebyshev centre for the walk,
+//! and at the analytic centre for the polar hull.
 //!
 //! The conversion's first LP is the Chebyshev ball, max t s.t. aᵢ·y + t ≤ bᵢ (unit rows). On
 //! the small rounded H-forms that go to the walk, Clarabel's solve of it took 5–30 % of the
@@ -15,6 +16,16 @@
 //! about y is inside the set, and the Chebyshev radius is at least r. Anything unclear
 //! (dependent rows, an unbounded move, too many steps) gives `None`, and the caller solves the
 //! LP.
+//!
+//! **The polar hull wants a central point**, not just an interior one: its points are
+//! wᵢ = aᵢ/sᵢ with sᵢ the slacks at the point, and an LP vertex that touches a few rows at
+//! distance r while others are far leaves the polar points badly spread (a 6-D hull's H-form
+//! then defeated the polar path and fell to the walk, with 100 966 vertex candidates instead
+//! of 39). [`analytic_centre`] moves from the Chebyshev point to the minimiser of the barrier
+//! −Σ log sᵢ by damped Newton steps (Nesterov & Nemirovskii's step 1/(1 + λ), λ the Newton
+//! decrement, keeps every iterate strictly inside: the barrier is self-concordant). There the
+//! gradient Σ aᵢ/sᵢ = Σ wᵢ vanishes: the origin is the mean of the polar points, as central in
+//! their hull as a point can be made in O(m·q²) per step.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -103,6 +114,61 @@ pub(super) fn interior_point(
     None
 }
 
+/// Newton steps allowed towards the analytic centre: from the Chebyshev point, damped steps
+/// lower the barrier by at least 0.0284 each and the quadratic phase takes a handful.
+const NEWTON_STEPS: usize = 60;
+
+/// Newton decrement² below which the point is taken as the analytic centre (the barrier is
+/// then within about λ²/2 = 5e-9 of its minimum).
+const DECREMENT_SQ_DONE: f64 = 1e-8;
+
+/// The analytic centre of `{aᵢ·y ≤ bᵢ}` (bounded, with `y0` strictly inside), the minimiser of
+/// −Σ log(bᵢ − aᵢ·y), by damped Newton steps from y0. `None` if a step's system is singular
+/// (an unbounded set has no analytic centre) or rounding put an iterate outside; after
+/// [`NEWTON_STEPS`] the last iterate is returned, strictly inside and more central than y0.
+pub(super) fn analytic_centre(
+    rows: &[(usize, DVector<f64>, f64)],
+    q: usize,
+    y0: &DVector<f64>,
+) -> Option<DVector<f64>> {
+    let mut y = y0.clone();
+    let mut g = DVector::zeros(q);
+    let mut h = DMatrix::zeros(q, q);
+    for _ in 0..NEWTON_STEPS {
+        g.fill(0.0);
+        h.fill(0.0);
+        for (_, a, b) in rows {
+            let s = b - a.dot(&y);
+            if s.is_nan() || s <= 0.0 {
+                return None;
+            }
+            let inv = 1.0 / s;
+            g.axpy(inv, a, 1.0);
+            h.ger(inv * inv, a, a, 1.0);
+        }
+        // Newton step dy = −H⁻¹g and decrement λ² = gᵀH⁻¹g
+        let dy = -h.clone().cholesky()?.solve(&g);
+        let lambda_sq = -g.dot(&dy);
+        if !lambda_sq.is_finite() {
+            return None;
+        }
+        if lambda_sq < DECREMENT_SQ_DONE {
+            y += dy;
+            break;
+        }
+        let lambda = lambda_sq.sqrt();
+        let step = if lambda > 0.25 {
+            1.0 / (1.0 + lambda)
+        } else {
+            1.0
+        };
+        y.axpy(step, &dy, 1.0);
+    }
+    rows.iter()
+        .all(|(_, a, b)| b - a.dot(&y) > 0.0)
+        .then_some(y)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -138,6 +204,37 @@ mod tests {
         let want = 2.0 / (2.0 + 2f64.sqrt());
         assert!((r - want).abs() < 1e-12, "{y} {r}");
         assert!(tri.iter().all(|(_, a, b)| b - a.dot(&y) >= r - 1e-15));
+    }
+
+    #[test]
+    fn the_analytic_centre_balances_the_polar_points() {
+        // the box [−1, 3] × [0, 1] is symmetric about (1, 0.5); the triangle x, y ≥ 0,
+        // x + y ≤ 1 has its analytic centre at (1/3, 1/3), where Σ aᵢ/sᵢ = 0
+        let boxed = unit_rows(
+            &[&[1., 0.], &[-1., 0.], &[0., 1.], &[0., -1.]],
+            &[3., 1., 1., 0.],
+        );
+        let (y0, _) = interior_point(&boxed, 2).unwrap();
+        let y = analytic_centre(&boxed, 2, &y0).unwrap();
+        assert!(
+            (y[0] - 1.0).abs() < 1e-9 && (y[1] - 0.5).abs() < 1e-9,
+            "{y}"
+        );
+        let tri = unit_rows(&[&[-1., 0.], &[0., -1.], &[1., 1.]], &[0., 0., 1.]);
+        let (y0, _) = interior_point(&tri, 2).unwrap();
+        let y = analytic_centre(&tri, 2, &y0).unwrap();
+        assert!(
+            (&y - DVector::from_element(2, 1.0 / 3.0)).amax() < 1e-9,
+            "{y}"
+        );
+        let mean: DVector<f64> = tri
+            .iter()
+            .map(|(_, a, b)| a / (b - a.dot(&y)))
+            .fold(DVector::zeros(2), |s, w| s + w);
+        assert!(mean.amax() < 1e-6, "{mean}");
+        // a slab has no analytic centre
+        let slab = unit_rows(&[&[0., 1.], &[0., -1.]], &[1., 1.]);
+        assert!(analytic_centre(&slab, 2, &DVector::zeros(2)).is_none());
     }
 
     #[test]

@@ -1,5 +1,6 @@
 //! The polar hull, its vertex candidates and the definitional checks that accept them.
 
+use super::residuals::Residuals;
 use super::*;
 use crate::polytope::affine::{affine_frame, AffineFrame};
 use crate::polytope::canonical::Canonical;
@@ -45,20 +46,6 @@ pub(super) fn refine(
         }
         _ => false,
     }
-}
-
-/// The rows active at y and the largest residual aᵢ·y − bᵢ, in one pass.
-pub(super) fn residual_scan(rows: &[(&DVector<f64>, f64)], y: &DVector<f64>) -> (Vec<usize>, f64) {
-    let mut active = Vec::new();
-    let mut worst = f64::NEG_INFINITY;
-    for (i, (r, rhs)) in rows.iter().enumerate() {
-        let res = r.dot(y) - rhs;
-        worst = worst.max(res);
-        if res >= -ACTIVE_TOL {
-            active.push(i);
-        }
-    }
-    (active, worst)
 }
 
 /// Indices of the points that have no earlier point within `tol` (∞-norm), in order: a sweep
@@ -366,6 +353,7 @@ pub(super) fn dual_vertices(
     // facet iff the vertices on it span a (q − 1)-flat (this drops duplicate and weakly
     // redundant rows). Each vertex is refined by least squares on all its active rows.
     let urows: Vec<(&DVector<f64>, f64)> = uniq.iter().map(|&k| (&rows[k].1, rows[k].2)).collect();
+    let residuals = Residuals::new(&urows, q, ACTIVE_TOL);
     let mut verts_red: Vec<DVector<f64>> = Vec::with_capacity(merged.offsets.len());
     let mut active_of: Vec<Vec<usize>> = Vec::with_capacity(merged.offsets.len());
     for (nu, (&beta, members)) in merged
@@ -379,9 +367,9 @@ pub(super) fn dual_vertices(
         let members: Vec<usize> = members.iter().map(|&m| m as usize).collect();
         refine(&urows, &members, q, &mut y);
         // one pass over the rows: residuals give both the active set and the worst violation
-        let (mut active, mut worst) = residual_scan(&urows, &y);
+        let (mut active, mut worst) = residuals.scan(y.as_slice());
         if active != members && refine(&urows, &active, q, &mut y) {
-            (active, worst) = residual_scan(&urows, &y);
+            (active, worst) = residuals.scan(y.as_slice());
         }
         if worst > ACTIVE_TOL {
             return Err(PolytopeError::Numerical(format!(

@@ -5,7 +5,11 @@
 //! 2. One LP, the Chebyshev ball of the reduced rows with a free radius t, classifies the set:
 //!    t* < −tol → empty; |t*| ≤ tol → lower-dimensional: the rows that no point satisfies
 //!    strictly (a second LP) become equalities and we start again; the LP unbounded → the set
-//!    is unbounded; otherwise y* = c is an interior point.
+//!    is unbounded; otherwise y* = c is an interior point. The LP is first solved by the
+//!    active-set method of [`centre`], in f64 on q + 1 variables; only when its radius, checked
+//!    on the rows, is not clearly positive (empty, thin or unclear sets) does Clarabel's
+//!    interior-point method decide. The polar hull then starts from the analytic centre
+//!    (Newton steps from the Chebyshev point), where the polar points have mean 0.
 //! 3. With sᵢ = bᵢ − aᵢ·c > 0 the polar points wᵢ = aᵢ / sᵢ have the convex hull whose facets
 //!    `ν · w ≤ β` are the vertices `c + ν / β` of the polytope and whose extreme points are its
 //!    irredundant rows. The polytope is bounded iff 0 lies strictly inside that hull.
@@ -22,6 +26,7 @@ mod dual;
 mod implicit;
 mod pivot;
 mod rescale;
+mod residuals;
 mod rounded;
 mod wide;
 
@@ -242,12 +247,20 @@ pub(super) fn step(h: &HRep, exact: Option<&HRep>) -> Result<Step> {
     c[q] = -1.0;
     // visibly rounded rows go to the walk, which needs only a point well inside the set: the
     // active-set method of `centre` gives one, and its radius, computed from the rows, shows
-    // the set neither empty nor thin; anything less clear is left to the LP
+    // the set neither empty nor thin; anything less clear is left to the LP. The radius it
+    // reports is a lower bound of the Chebyshev radius, so the thin test below stays sound
     let walked = h.n_eq() == 0 && exact.is_some_and(|e| e.dim() == q && rounded::looks_rounded(e));
-    let fast = walked
-        .then(|| centre::interior_point(&rows, q))
-        .flatten()
-        .filter(|&(_, r)| r > CENTRE_RADIUS);
+    // the polar hull instead wants a central point: the analytic centre, reached from the
+    // Chebyshev point by Newton steps (`centre`); if they fail, the LP answers
+    let fast = centre::interior_point(&rows, q)
+        .filter(|&(_, r)| r > CENTRE_RADIUS)
+        .and_then(|(y, r)| {
+            if walked {
+                Some((y, r))
+            } else {
+                centre::analytic_centre(&rows, q, &y).map(|y| (y, r))
+            }
+        });
     let (y, t) = match fast {
         Some(found) => found,
         None => match solve(None, &c, &a, &b, &DMatrix::zeros(0, q + 1), &[])? {

@@ -163,6 +163,7 @@ impl Rows {
         Dd::from(self.b[i]) - self.dot(i, x)
     }
     twin! {
+        Rows;
         /// A·V in f64 for the columns of V (q × k), with error bounds gamma·‖aᵢ‖₁·‖vⱼ‖_∞: any
         /// summation order is within γ_q = q·u/(1 − q·u) of Σ|aᵢₖvₖ| ≤ ‖aᵢ‖₁‖v‖_∞, and gamma is
         /// more than twice γ_q (the margin also holds V's own rounding, |v.lo| ≤ ε|v.hi|). The
@@ -209,6 +210,7 @@ impl Rows {
         (p, vmax)
     }
     twin! {
+        Rows;
         /// The f64 slack bᵢ − aᵢ·x of every row at x (given by its leading parts) and a bound of
         /// its error.
         fn slacks_f64(&self, x: &[Dd]) -> Vec<(f64, f64)> = slacks_f64_portable;
@@ -254,6 +256,7 @@ impl Rows {
         self.active_given(x, self.slacks_f64(x), on)
     }
     twin! {
+        Rows;
         /// [`Rows::active_if_feasible_on`] with the f64 slacks at x (and their error bounds)
         /// given.
         fn active_given(
@@ -309,6 +312,7 @@ impl Rows {
         Some((act, slacks))
     }
     twin! {
+        Rows;
         /// The f64 slacks at y = x + t·d from those at x (`at_x`, with error bounds) and aᵢ·d
         /// (`along`, error bound `g`·‖aᵢ‖₁), in O(m) instead of the O(q·m) of a fresh product.
         /// The bound adds to x's: t times aᵢ·d's error and the rounding of t to f64 (ε|t·aᵢ·d|),
@@ -349,6 +353,7 @@ impl Rows {
             .collect()
     }
     twin! {
+        Rows;
         /// The scan of [`first_hit`]: into `cands`, the rows that may stop the move (with
         /// whether f64 decided them).
         fn stopping_rows(
