@@ -56,12 +56,16 @@ impl Residuals {
         let m = self.b.len();
         let y = &y[..self.q];
         let mut active = Vec::with_capacity(2 * self.q);
-        let mut worst = f64::NEG_INFINITY;
         let tol = self.active_tol;
+        // the largest residual lane by lane: one serial chain of maxima through all m rows
+        // would cost more than the products themselves
+        let mut lanes = [f64::NEG_INFINITY; BLOCK];
         let mut residual = |first: usize, res: &[f64], active: &mut Vec<usize>| {
             // most blocks hold no active row: one vectorised test passes them over
             let any_active = res.iter().fold(false, |any, &r| any | (r >= -tol));
-            worst = res.iter().fold(worst, |w, &r| w.max(r));
+            for (w, &r) in lanes.iter_mut().zip(res) {
+                *w = w.max(r);
+            }
             if any_active {
                 active.extend(
                     (0..res.len())
@@ -96,6 +100,8 @@ impl Residuals {
             *s -= bi;
         }
         residual(full, rest, &mut active);
+        // the maximum does not depend on the order it is taken in
+        let worst = lanes.iter().fold(f64::NEG_INFINITY, |w, &l| w.max(l));
         (active, worst)
     }
 }
