@@ -54,6 +54,10 @@
 //!   factorisation and basic solution at least every [`PIVOTS_PER_FACTORISATION`] pivots
 //!   keep rounding from accumulating along a walk.
 //!
+//! - *Batches.* On large inputs the queued vertices are walked in parallel, in batches whose
+//!   new vertices a serial commit names in queue order, so the answer is the serial walk's
+//!   bit for bit ([`walk`]).
+//!
 //! The polar hull is near-linear in f64 and still faster, which is why the walk comes first
 //! only for visibly rounded rows (`super::rounded`).
 
@@ -66,6 +70,9 @@ use nalgebra::{DMatrix, DVector};
 use rustc_hash::{FxHashMap, FxHasher};
 use std::collections::{BTreeMap, VecDeque};
 use std::hash::Hasher;
+
+mod walk;
+pub(super) use walk::pivot_vertices;
 
 /// A row is active at a point when its slack is at most this, relative to the row's norm and
 /// the set's scale. Exact vertices closer than about this are merged. Double-double rounding
@@ -522,204 +529,6 @@ struct Edge {
 
 /// Vertices in f64 (in the rows' coordinates) and, for each, the rows active at it.
 pub(super) type VerticesAndRows = (Vec<Vec<f64>>, Vec<Vec<usize>>);
-
-pub(super) fn pivot_vertices(rows: &Rows, c: &[f64]) -> Result<VerticesAndRows> {
-    let start = first_vertex(rows, c)?;
-    let mut index = VertexIndex::new(rows.q, rows.scale);
-    let mut verts: Vec<Vec<Dd>> = Vec::new();
-    let mut active: Vec<Vec<usize>> = Vec::new();
-    let mut queue = VecDeque::new();
-    let (act, start_slacks) = rows
-        .active_if_feasible(&start)
-        .ok_or_else(|| PolytopeError::Numerical("the first vertex violates a row".into()))?;
-    index.insert(&start, 0);
-    // simple vertices by their active rows (sorted). The ridges below keep the walk from
-    // known far ends; these catch the rest, when a ridge shared by more than two vertices
-    // (a cluster degenerate within the active tolerance) has kept only two of them
-    let mut by_rows: FxHashMap<Vec<usize>, usize> = FxHashMap::default();
-    let mut ridges = Ridges::default();
-    if act.len() == rows.q {
-        by_rows.insert(act.clone(), 0);
-        ridges.insert(&act, 0);
-    }
-    active.push(act);
-    verts.push(start);
-    queue.push_back(0usize);
-    // per vertex: the sorted rows of the edge it was reached by (that edge leads back to a
-    // known vertex and is not walked again), and its edges when a pivot from the neighbour's
-    // gave them (with the number of pivots since a fresh factorisation)
-    let mut came_by: Vec<Option<Vec<usize>>> = vec![None];
-    let mut inherited: Vec<Option<(Vec<Edge>, usize)>> = vec![None];
-    // the f64 slacks computed when a vertex was found, kept for its own edges while the
-    // queued ones fit in SLACK_BUDGET numbers
-    let slack_limit = (SLACK_BUDGET / rows.len().max(1)).max(1);
-    let mut kept = 1usize;
-    let mut slacks: Vec<Option<Vec<(f64, f64)>>> = vec![Some(start_slacks)];
-    let mut cands: Vec<(usize, bool)> = Vec::new();
-    let mut key: Vec<usize> = Vec::new();
-    while let Some(v) = queue.pop_front() {
-        let (edges, age) = match inherited[v].take() {
-            Some(e) => e,
-            None => (edges_at(rows, &verts[v], &active[v])?, 0),
-        };
-        let back = came_by[v].take();
-        let mut slack_at_v = slacks[v].take();
-        if slack_at_v.is_some() {
-            kept -= 1;
-        }
-        let simple = active[v].len() == rows.q
-            && edges.len() == rows.q
-            && edges.iter().all(|e| e.exact.is_some());
-        // the edges to walk: all but the one back to the vertex this one was reached from and
-        // those whose far end is known by its rows
-        let walked: Vec<usize> = (0..edges.len())
-            .filter(|&j| back.as_deref() != Some(edges[j].basis.as_slice()))
-            .filter(|&j| ridges.far_end(v, &edges[j].basis, &active).is_none())
-            .collect();
-        // A·d for every exact direction walked, at once, before any ratio test: the rows are
-        // read once per vertex instead of once per edge
-        let exact: Vec<usize> = walked
-            .iter()
-            .copied()
-            .filter(|&j| edges[j].exact.is_some())
-            .collect();
-        let dirs = DMatrix::from_fn(rows.q, exact.len(), |i, c| {
-            edges[exact[c]].exact.as_ref().expect("exact")[i].hi
-        });
-        let (along, along_err) = rows.products(&dirs);
-        let m = rows.len();
-        if !exact.is_empty() && slack_at_v.is_none() {
-            slack_at_v = Some(rows.slacks_f64(&verts[v]));
-        }
-        for j in walked {
-            let edge = &edges[j];
-            let col = exact.iter().position(|&c| c == j);
-            let (hit, line) = match (col, &edge.exact) {
-                (Some(c), Some(d)) => {
-                    let sl = slack_at_v.as_deref().expect("the slacks at the vertex");
-                    let along_d = &along.as_slice()[c * m..(c + 1) * m];
-                    let Some(hit) = first_hit(
-                        rows,
-                        along_d,
-                        along_err[c],
-                        sl,
-                        &edge.basis,
-                        &mut cands,
-                        |i| (rows.slack(i, &verts[v]), rows.dot(i, d)),
-                    ) else {
-                        return Err(PolytopeError::Unbounded);
-                    };
-                    (hit, None)
-                }
-                _ => {
-                    let Some((x0, d)) = edge_line(rows, &verts[v], edge) else {
-                        continue;
-                    };
-                    let Some((k, t)) = ratio_test(rows, &x0, &d, &edge.basis) else {
-                        return Err(PolytopeError::Unbounded);
-                    };
-                    let hit = Hit {
-                        row: k,
-                        exact: None,
-                    };
-                    (hit, Some((x0, d, t)))
-                }
-            };
-            // an edge that did not discover its far end is walked from both ends, so many walks
-            // reach a known vertex. A simple vertex is the basic solution of its q active
-            // rows, so the walk's rows name it when it is known (before any double-double
-            // work); otherwise the point x0 + t·d (double-double, within its rounding of the
-            // exact vertex) finds it
-            key.clear();
-            key.extend_from_slice(&edge.basis);
-            let at = key.partition_point(|&r| r < hit.row);
-            key.insert(at, hit.row);
-            if by_rows.contains_key(key.as_slice()) {
-                continue;
-            }
-            let (ahead, alpha, step) = match line {
-                Some((x0, d, t)) => (along_line(&x0, &d, t), None, None),
-                None => {
-                    let d = edge.exact.as_ref().expect("an exact edge");
-                    let (t, rd) = hit.step(|i| (rows.slack(i, &verts[v]), rows.dot(i, d)));
-                    (along_line(&verts[v], d, t), Some(rd), col.map(|c| (c, t)))
-                }
-            };
-            if index.find(&ahead, &verts).is_some() {
-                continue;
-            }
-            let entering = hit.row;
-            // a far end reached from a simple vertex whose edges are pivoted keeps x0 + t·d as
-            // its coordinates when exactly the walk's rows are active there, and pivots its
-            // edges in turn; the fresh factorisation every PIVOTS_PER_FACTORISATION vertices
-            // recomputes the coordinates as a basic solution too, so neither accumulates
-            // rounding along a walk. Otherwise the vertex pays for its basic solution.
-            let young = simple && age + 1 < PIVOTS_PER_FACTORISATION;
-            let chained = match (young, step) {
-                (true, Some((c, t))) => {
-                    // the slacks at the far end follow from those at v and A·d, O(m)
-                    let sl = slack_at_v.as_deref().expect("the slacks at the vertex");
-                    let along_d = &along.as_slice()[c * m..(c + 1) * m];
-                    let moved = rows.slacks_moved(sl, along_d, along_err[c], t, &verts[v]);
-                    rows.active_given(&ahead, moved, &key)
-                        .filter(|(act, _)| *act == key)
-                        .map(|(act, sl)| (ahead, act, sl))
-                }
-                _ => None,
-            };
-            let (y, act, y_slacks, pivot) = match chained {
-                Some((y, act, sl)) => (y, act, sl, true),
-                None => {
-                    let Some(y) = rows.basic_solution(&key) else {
-                        continue;
-                    };
-                    if index.find(&y, &verts).is_some() {
-                        continue;
-                    }
-                    let Some((act, sl)) = rows.active_if_feasible_on(&y, &key) else {
-                        continue; // the edge's line leaves the set before it reaches y
-                    };
-                    let pivot = young && act == key;
-                    (y, act, sl, pivot)
-                }
-            };
-            let id = verts.len();
-            if id >= MAX_PIVOT_VERTICES {
-                return Err(PolytopeError::TooLarge {
-                    what: "vertex enumeration".into(),
-                    needed: id + 1,
-                    limit: MAX_PIVOT_VERTICES,
-                });
-            }
-            // (a pivot leaves a simple vertex along an exact edge, whose aₖ·d the walk has)
-            let pivoted = alpha
-                .filter(|_| pivot)
-                .and_then(|alpha| pivot_edges(rows, &edges, j, entering, alpha))
-                .map(|e| (e, age + 1));
-            index.insert(&y, id);
-            if act.len() == rows.q {
-                by_rows.insert(act.clone(), id);
-                ridges.insert(&act, id);
-            }
-            active.push(act);
-            verts.push(y);
-            came_by.push(Some(edge.basis.clone()));
-            inherited.push(pivoted);
-            if kept < slack_limit {
-                kept += 1;
-                slacks.push(Some(y_slacks));
-            } else {
-                slacks.push(None);
-            }
-            queue.push_back(id);
-        }
-    }
-    let verts = verts
-        .into_iter()
-        .map(|v| v.iter().map(|x| x.to_f64()).collect())
-        .collect();
-    Ok((verts, active))
-}
 
 /// The simple vertices found, by the q − 1 rows of each edge at them. A line meets the set in
 /// one segment, whose ends are its only vertices, so a known vertex w ≠ v on all of an edge's

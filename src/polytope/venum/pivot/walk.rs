@@ -1,0 +1,445 @@
+//! The walk's driver: the queue of vertices whose edges are still to be walked, in batches
+//! walked in parallel on large inputs, and the commit that names every vertex once.
+//!
+//! Each queued vertex's edges are walked against what is known (`Known`): its far ends that
+//! are new are returned, not inserted, and a serial commit in queue order inserts them,
+//! dropping any found twice. A single vertex per round is the serial walk. On large inputs
+//! (rows × q at least [`PARALLEL_WORK`]) a round takes [`BATCH`] vertices, cuts them into one
+//! contiguous chunk per thread, and each chunk is walked in order, aware of its own finds
+//! (`Overlay`), so that only the chunks' finds of each other are walked twice (about 4 % more
+//! walks on the 6-D rounded hulls). The commit order is the queue order and a vertex is kept
+//! from its first finder, as in the serial walk, so the answer is the same, bit for bit,
+//! whatever the number of threads.
+
+use super::*;
+
+/// Rows × q from which the walk takes its queued vertices in batches and walks each batch's
+/// edges in parallel: below it a vertex costs a few microseconds and the walk stays serial.
+const PARALLEL_WORK: usize = 4096;
+
+/// Vertices taken from the queue at once when the walk runs in parallel. Their edges are
+/// walked against what was known when the batch began, so an edge between two of them may be
+/// walked from both ends; the commit, in queue order, keeps the first copy. The batch is a
+/// constant, not the thread count, so the answer does not depend on the machine.
+const BATCH: usize = 256;
+
+/// A queued vertex's own state, taken out for its walk.
+struct Leaving {
+    v: usize,
+    /// Whether the slacks of the vertices found are to be kept (dropped by the walker
+    /// otherwise, not by the serial commit).
+    keep_slacks: bool,
+    inherited: Option<(Vec<Edge>, usize)>,
+    back: Option<Vec<usize>>,
+    slacks: Option<Vec<(f64, f64)>>,
+}
+
+/// A vertex that walking an edge found, not known when the walk of its batch began.
+struct Found {
+    y: Vec<Dd>,
+    act: Vec<usize>,
+    slacks: Option<Vec<(f64, f64)>>,
+    pivoted: Option<(Vec<Edge>, usize)>,
+    came_by: Vec<usize>,
+}
+
+/// The simple vertices a chunk of a batch found itself, so that its later vertices do not walk
+/// to them again (ids index `acts`).
+#[derive(Default)]
+struct Overlay {
+    acts: Vec<Vec<usize>>,
+    by_rows: FxHashMap<Vec<usize>, usize>,
+    ridges: Ridges,
+}
+
+impl Overlay {
+    fn add(&mut self, found: &[Found], q: usize) {
+        for f in found.iter().filter(|f| f.act.len() == q) {
+            let id = self.acts.len();
+            self.by_rows.insert(f.act.clone(), id);
+            self.ridges.insert(&f.act, id);
+            self.acts.push(f.act.clone());
+        }
+    }
+}
+
+/// What the walk knows: the vertices found, their rows and the indices that recognise them.
+struct Known {
+    index: VertexIndex,
+    verts: Vec<Vec<Dd>>,
+    active: Vec<Vec<usize>>,
+    /// Simple vertices by their active rows (sorted). The ridges keep the walk from known far
+    /// ends; these catch the rest, when a ridge shared by more than two vertices (a cluster
+    /// degenerate within the active tolerance) has kept only two of them.
+    by_rows: FxHashMap<Vec<usize>, usize>,
+    ridges: Ridges,
+}
+
+pub(in crate::polytope::venum) fn pivot_vertices(
+    rows: &Rows,
+    c: &[f64],
+) -> Result<VerticesAndRows> {
+    let batch = if rows.len() * rows.q >= PARALLEL_WORK {
+        BATCH
+    } else {
+        1
+    };
+    walk_in_batches(rows, c, batch)
+}
+
+/// The walk from the interior point c, taking `batch` queued vertices per round.
+fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRows> {
+    let start = first_vertex(rows, c)?;
+    let mut known = Known {
+        index: VertexIndex::new(rows.q, rows.scale),
+        verts: Vec::new(),
+        active: Vec::new(),
+        by_rows: FxHashMap::default(),
+        ridges: Ridges::default(),
+    };
+    let mut queue = VecDeque::new();
+    let (act, start_slacks) = rows
+        .active_if_feasible(&start)
+        .ok_or_else(|| PolytopeError::Numerical("the first vertex violates a row".into()))?;
+    known.index.insert(&start, 0);
+    if act.len() == rows.q {
+        known.by_rows.insert(act.clone(), 0);
+        known.ridges.insert(&act, 0);
+    }
+    known.active.push(act);
+    known.verts.push(start);
+    queue.push_back(0usize);
+    // per vertex: the sorted rows of the edge it was reached by (that edge leads back to a
+    // known vertex and is not walked again), and its edges when a pivot from the neighbour's
+    // gave them (with the number of pivots since a fresh factorisation)
+    let mut came_by: Vec<Option<Vec<usize>>> = vec![None];
+    let mut inherited: Vec<Option<(Vec<Edge>, usize)>> = vec![None];
+    // the f64 slacks computed when a vertex was found, kept for its own edges while the
+    // queued ones fit in SLACK_BUDGET numbers
+    let slack_limit = (SLACK_BUDGET / rows.len().max(1)).max(1);
+    let mut kept = 1usize;
+    let mut slacks: Vec<Option<Vec<(f64, f64)>>> = vec![Some(start_slacks)];
+    let mut leaving: Vec<Leaving> = Vec::with_capacity(batch);
+    while !queue.is_empty() {
+        leaving.clear();
+        while leaving.len() < batch {
+            let Some(v) = queue.pop_front() else { break };
+            let sl = slacks[v].take();
+            if sl.is_some() {
+                kept -= 1;
+            }
+            leaving.push(Leaving {
+                v,
+                keep_slacks: kept < slack_limit,
+                inherited: inherited[v].take(),
+                back: came_by[v].take(),
+                slacks: sl,
+            });
+        }
+        let found: Vec<Result<Vec<Found>>> = if leaving.len() == 1 {
+            let l = leaving.pop().expect("one vertex");
+            vec![walk_from(rows, &known, &Overlay::default(), l)]
+        } else {
+            // contiguous chunks, one per thread, each walked in order and aware of its own
+            // finds: only the chunks' finds of each other are walked twice
+            use rayon::prelude::*;
+            let threads = rayon::current_num_threads().max(1);
+            let size = leaving.len().div_ceil(threads);
+            let mut chunks: Vec<Vec<Leaving>> = Vec::with_capacity(threads);
+            while !leaving.is_empty() {
+                let rest = leaving.split_off(size.min(leaving.len()));
+                chunks.push(std::mem::replace(&mut leaving, rest));
+            }
+            let known = &known;
+            let walked: Vec<Vec<Result<Vec<Found>>>> = chunks
+                .into_par_iter()
+                .map(|chunk| {
+                    let mut local = Overlay::default();
+                    let mut out = Vec::with_capacity(chunk.len());
+                    for l in chunk {
+                        let f = walk_from(rows, known, &local, l);
+                        if let Ok(f) = &f {
+                            local.add(f, rows.q);
+                        }
+                        out.push(f);
+                    }
+                    out
+                })
+                .collect();
+            walked.into_iter().flatten().collect()
+        };
+        // the commit, in queue order: a vertex already known (found earlier in this batch, or
+        // by its rows) is dropped
+        for f in found {
+            for f in f? {
+                if f.act.len() == rows.q && known.by_rows.contains_key(&f.act) {
+                    continue;
+                }
+                if known.index.find(&f.y, &known.verts).is_some() {
+                    continue;
+                }
+                let id = known.verts.len();
+                if id >= MAX_PIVOT_VERTICES {
+                    return Err(PolytopeError::TooLarge {
+                        what: "vertex enumeration".into(),
+                        needed: id + 1,
+                        limit: MAX_PIVOT_VERTICES,
+                    });
+                }
+                known.index.insert(&f.y, id);
+                if f.act.len() == rows.q {
+                    known.by_rows.insert(f.act.clone(), id);
+                    known.ridges.insert(&f.act, id);
+                }
+                known.active.push(f.act);
+                known.verts.push(f.y);
+                came_by.push(Some(f.came_by));
+                inherited.push(f.pivoted);
+                match f.slacks.filter(|_| kept < slack_limit) {
+                    Some(sl) => {
+                        kept += 1;
+                        slacks.push(Some(sl));
+                    }
+                    None => slacks.push(None),
+                }
+                queue.push_back(id);
+            }
+        }
+    }
+    let verts = known
+        .verts
+        .into_iter()
+        .map(|v| v.iter().map(|x| x.to_f64()).collect())
+        .collect();
+    Ok((verts, known.active))
+}
+
+/// The vertices that the edges of one queued vertex lead to and that were not known.
+fn walk_from(rows: &Rows, known: &Known, local: &Overlay, leaving: Leaving) -> Result<Vec<Found>> {
+    let Leaving {
+        v,
+        keep_slacks,
+        inherited,
+        back,
+        slacks: mut slack_at_v,
+    } = leaving;
+    let vert = &known.verts[v];
+    let (edges, age) = match inherited {
+        Some(e) => e,
+        None => (edges_at(rows, vert, &known.active[v])?, 0),
+    };
+    let simple = known.active[v].len() == rows.q
+        && edges.len() == rows.q
+        && edges.iter().all(|e| e.exact.is_some());
+    // the edges to walk: all but the one back to the vertex this one was reached from and
+    // those whose far end is known by its rows
+    let walked: Vec<usize> = (0..edges.len())
+        .filter(|&j| back.as_deref() != Some(edges[j].basis.as_slice()))
+        .filter(|&j| {
+            known
+                .ridges
+                .far_end(v, &edges[j].basis, &known.active)
+                .is_none()
+        })
+        .filter(|&j| {
+            local
+                .ridges
+                .far_end(usize::MAX, &edges[j].basis, &local.acts)
+                .is_none()
+        })
+        .collect();
+    // A·d for every exact direction walked, at once, before any ratio test: the rows are
+    // read once per vertex instead of once per edge
+    let exact: Vec<usize> = walked
+        .iter()
+        .copied()
+        .filter(|&j| edges[j].exact.is_some())
+        .collect();
+    let dirs = DMatrix::from_fn(rows.q, exact.len(), |i, c| {
+        edges[exact[c]].exact.as_ref().expect("exact")[i].hi
+    });
+    let (along, along_err) = rows.products(&dirs);
+    let m = rows.len();
+    if !exact.is_empty() && slack_at_v.is_none() {
+        slack_at_v = Some(rows.slacks_f64(vert));
+    }
+    let mut found = Vec::new();
+    let mut cands: Vec<(usize, bool)> = Vec::new();
+    let mut key: Vec<usize> = Vec::new();
+    for j in walked {
+        let edge = &edges[j];
+        let col = exact.iter().position(|&c| c == j);
+        let (hit, line) = match (col, &edge.exact) {
+            (Some(c), Some(d)) => {
+                let sl = slack_at_v.as_deref().expect("the slacks at the vertex");
+                let along_d = &along.as_slice()[c * m..(c + 1) * m];
+                let Some(hit) = first_hit(
+                    rows,
+                    along_d,
+                    along_err[c],
+                    sl,
+                    &edge.basis,
+                    &mut cands,
+                    |i| (rows.slack(i, vert), rows.dot(i, d)),
+                ) else {
+                    return Err(PolytopeError::Unbounded);
+                };
+                (hit, None)
+            }
+            _ => {
+                let Some((x0, d)) = edge_line(rows, vert, edge) else {
+                    continue;
+                };
+                let Some((k, t)) = ratio_test(rows, &x0, &d, &edge.basis) else {
+                    return Err(PolytopeError::Unbounded);
+                };
+                let hit = Hit {
+                    row: k,
+                    exact: None,
+                };
+                (hit, Some((x0, d, t)))
+            }
+        };
+        // an edge that did not discover its far end is walked from both ends, so many walks
+        // reach a known vertex. A simple vertex is the basic solution of its q active
+        // rows, so the walk's rows name it when it is known (before any double-double
+        // work); otherwise the point x0 + t·d (double-double, within its rounding of the
+        // exact vertex) finds it
+        key.clear();
+        key.extend_from_slice(&edge.basis);
+        let at = key.partition_point(|&r| r < hit.row);
+        key.insert(at, hit.row);
+        if known.by_rows.contains_key(key.as_slice()) || local.by_rows.contains_key(key.as_slice())
+        {
+            continue;
+        }
+        let (ahead, alpha, step) = match line {
+            Some((x0, d, t)) => (along_line(&x0, &d, t), None, None),
+            None => {
+                let d = edge.exact.as_ref().expect("an exact edge");
+                let (t, rd) = hit.step(|i| (rows.slack(i, vert), rows.dot(i, d)));
+                (along_line(vert, d, t), Some(rd), col.map(|c| (c, t)))
+            }
+        };
+        if known.index.find(&ahead, &known.verts).is_some() {
+            continue;
+        }
+        let entering = hit.row;
+        // a far end reached from a simple vertex whose edges are pivoted keeps x0 + t·d as
+        // its coordinates when exactly the walk's rows are active there, and pivots its
+        // edges in turn; the fresh factorisation every PIVOTS_PER_FACTORISATION vertices
+        // recomputes the coordinates as a basic solution too, so neither accumulates
+        // rounding along a walk. Otherwise the vertex pays for its basic solution.
+        let young = simple && age + 1 < PIVOTS_PER_FACTORISATION;
+        let chained = match (young, step) {
+            (true, Some((c, t))) => {
+                // the slacks at the far end follow from those at v and A·d, O(m)
+                let sl = slack_at_v.as_deref().expect("the slacks at the vertex");
+                let along_d = &along.as_slice()[c * m..(c + 1) * m];
+                let moved = rows.slacks_moved(sl, along_d, along_err[c], t, vert);
+                rows.active_given(&ahead, moved, &key)
+                    .filter(|(act, _)| *act == key)
+                    .map(|(act, sl)| (ahead, act, sl))
+            }
+            _ => None,
+        };
+        let (y, act, y_slacks, pivot) = match chained {
+            Some((y, act, sl)) => (y, act, sl, true),
+            None => {
+                let Some(y) = rows.basic_solution(&key) else {
+                    continue;
+                };
+                if known.index.find(&y, &known.verts).is_some() {
+                    continue;
+                }
+                let Some((act, sl)) = rows.active_if_feasible_on(&y, &key) else {
+                    continue; // the edge's line leaves the set before it reaches y
+                };
+                let pivot = young && act == key;
+                (y, act, sl, pivot)
+            }
+        };
+        // (a pivot leaves a simple vertex along an exact edge, whose aₖ·d the walk has)
+        let pivoted = alpha
+            .filter(|_| pivot)
+            .and_then(|alpha| pivot_edges(rows, &edges, j, entering, alpha))
+            .map(|e| (e, age + 1));
+        found.push(Found {
+            y,
+            act,
+            slacks: keep_slacks.then_some(y_slacks),
+            pivoted,
+            came_by: edge.basis.clone(),
+        });
+    }
+    Ok(found)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::polytope::venum::centre::interior_point;
+
+    /// A rounded fixture's rows (row-major) and an interior point.
+    fn fixture(name: &str) -> (Rows, Vec<f64>) {
+        let path = format!(
+            "{}/tests/fixtures/rounded/{name}.json",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(path).expect("fixture")).expect("JSON");
+        let q = v["dim"].as_u64().expect("dim") as usize;
+        let numbers = |x: &serde_json::Value| -> Vec<f64> {
+            x.as_array()
+                .expect("an array")
+                .iter()
+                .map(|n| n.as_f64().expect("a number"))
+                .collect()
+        };
+        let a: Vec<f64> = v["h"]["a"]
+            .as_array()
+            .expect("rows")
+            .iter()
+            .flat_map(numbers)
+            .collect();
+        let b = numbers(&v["h"]["b"]);
+        let unit: Vec<(usize, DVector<f64>, f64)> = a
+            .chunks_exact(q)
+            .zip(&b)
+            .enumerate()
+            .map(|(i, (r, &bi))| {
+                let r = DVector::from_column_slice(r);
+                let n = r.norm();
+                (i, r / n, bi / n)
+            })
+            .collect();
+        let (c, radius) = interior_point(&unit, q).expect("an interior point");
+        assert!(radius > 0.0, "{name}: radius {radius}");
+        let scale = b.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        (Rows::new(a, b, q, scale), c.iter().copied().collect())
+    }
+
+    #[test]
+    fn batches_give_the_serial_walk_bit_for_bit() {
+        // batches of 7 leave uneven chunks; BATCH is what large inputs use. Every vertex, its
+        // coordinates to the bit and its active rows, must be the serial walk's, in order
+        for name in [
+            "rounded_4d_60pts_4000",
+            "rounded_3d_60pts_3002",
+            "rounded_6d_9pts_6001",
+        ] {
+            let (rows, c) = fixture(name);
+            let (verts, active) = walk_in_batches(&rows, &c, 1).expect("the serial walk");
+            assert!(verts.len() > 100, "{name}: {} vertices", verts.len());
+            for batch in [7, BATCH] {
+                let (v2, a2) = walk_in_batches(&rows, &c, batch).expect("the batched walk");
+                assert_eq!(verts.len(), v2.len(), "{name}, batch {batch}");
+                assert_eq!(active, a2, "{name}, batch {batch}");
+                for (x, y) in verts.iter().zip(&v2) {
+                    let same = x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits());
+                    assert!(same, "{name}, batch {batch}: {x:?} against {y:?}");
+                }
+            }
+        }
+    }
+}
