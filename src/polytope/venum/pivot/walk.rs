@@ -63,6 +63,13 @@ impl Overlay {
     }
 }
 
+/// Buffers a walker reuses from vertex to vertex.
+#[derive(Default)]
+struct Scratch {
+    cands: Vec<(usize, bool)>,
+    key: Vec<usize>,
+}
+
 /// What the walk knows: the vertices found, their rows and the indices that recognise them.
 struct Known {
     index: VertexIndex,
@@ -79,7 +86,8 @@ pub(in crate::polytope::venum) fn pivot_vertices(
     rows: &Rows,
     c: &[f64],
 ) -> Result<VerticesAndRows> {
-    let batch = if rows.len() * rows.q >= PARALLEL_WORK {
+    // (one thread gains nothing from batches, and would walk some edges twice)
+    let batch = if rows.len() * rows.q >= PARALLEL_WORK && rayon::current_num_threads() > 1 {
         BATCH
     } else {
         1
@@ -120,6 +128,9 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
     let mut kept = 1usize;
     let mut slacks: Vec<Option<Vec<(f64, f64)>>> = vec![Some(start_slacks)];
     let mut leaving: Vec<Leaving> = Vec::with_capacity(batch);
+    let mut found: Vec<Found> = Vec::new();
+    let mut scratch = Scratch::default();
+    let empty = Overlay::default();
     while !queue.is_empty() {
         leaving.clear();
         while leaving.len() < batch {
@@ -136,9 +147,10 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
                 slacks: sl,
             });
         }
-        let found: Vec<Result<Vec<Found>>> = if leaving.len() == 1 {
+        found.clear();
+        if leaving.len() == 1 {
             let l = leaving.pop().expect("one vertex");
-            vec![walk_from(rows, &known, &Overlay::default(), l)]
+            walk_from(rows, &known, &empty, l, &mut scratch, &mut found)?;
         } else {
             // contiguous chunks, one per thread, each walked in order and aware of its own
             // finds: only the chunks' finds of each other are walked twice
@@ -151,59 +163,58 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
                 chunks.push(std::mem::replace(&mut leaving, rest));
             }
             let known = &known;
-            let walked: Vec<Vec<Result<Vec<Found>>>> = chunks
+            let walked: Vec<Result<Vec<Found>>> = chunks
                 .into_par_iter()
                 .map(|chunk| {
                     let mut local = Overlay::default();
+                    let mut scratch = Scratch::default();
                     let mut out = Vec::with_capacity(chunk.len());
                     for l in chunk {
-                        let f = walk_from(rows, known, &local, l);
-                        if let Ok(f) = &f {
-                            local.add(f, rows.q);
-                        }
-                        out.push(f);
+                        let first = out.len();
+                        walk_from(rows, known, &local, l, &mut scratch, &mut out)?;
+                        local.add(&out[first..], rows.q);
                     }
-                    out
+                    Ok(out)
                 })
                 .collect();
-            walked.into_iter().flatten().collect()
-        };
+            for w in walked {
+                found.extend(w?);
+            }
+        }
         // the commit, in queue order: a vertex already known (found earlier in this batch, or
         // by its rows) is dropped
-        for f in found {
-            for f in f? {
-                if f.act.len() == rows.q && known.by_rows.contains_key(&f.act) {
-                    continue;
-                }
-                if known.index.find(&f.y, &known.verts).is_some() {
-                    continue;
-                }
-                let id = known.verts.len();
-                if id >= MAX_PIVOT_VERTICES {
-                    return Err(PolytopeError::TooLarge {
-                        what: "vertex enumeration".into(),
-                        needed: id + 1,
-                        limit: MAX_PIVOT_VERTICES,
-                    });
-                }
-                known.index.insert(&f.y, id);
-                if f.act.len() == rows.q {
-                    known.by_rows.insert(f.act.clone(), id);
-                    known.ridges.insert(&f.act, id);
-                }
-                known.active.push(f.act);
-                known.verts.push(f.y);
-                came_by.push(Some(f.came_by));
-                inherited.push(f.pivoted);
-                match f.slacks.filter(|_| kept < slack_limit) {
-                    Some(sl) => {
-                        kept += 1;
-                        slacks.push(Some(sl));
-                    }
-                    None => slacks.push(None),
-                }
-                queue.push_back(id);
+        for f in found.drain(..) {
+            if f.act.len() == rows.q && known.by_rows.contains_key(&f.act) {
+                continue;
             }
+            if known.index.find(&f.y, &known.verts).is_some() {
+                continue;
+            }
+            let id = known.verts.len();
+            if id >= MAX_PIVOT_VERTICES {
+                return Err(PolytopeError::TooLarge {
+                    what: "vertex enumeration".into(),
+                    needed: id + 1,
+                    limit: MAX_PIVOT_VERTICES,
+                });
+            }
+            known.index.insert(&f.y, id);
+            if f.act.len() == rows.q {
+                known.by_rows.insert(f.act.clone(), id);
+                known.ridges.insert(&f.act, id);
+            }
+            known.active.push(f.act);
+            known.verts.push(f.y);
+            came_by.push(Some(f.came_by));
+            inherited.push(f.pivoted);
+            match f.slacks.filter(|_| kept < slack_limit) {
+                Some(sl) => {
+                    kept += 1;
+                    slacks.push(Some(sl));
+                }
+                None => slacks.push(None),
+            }
+            queue.push_back(id);
         }
     }
     let verts = known
@@ -214,8 +225,16 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
     Ok((verts, known.active))
 }
 
-/// The vertices that the edges of one queued vertex lead to and that were not known.
-fn walk_from(rows: &Rows, known: &Known, local: &Overlay, leaving: Leaving) -> Result<Vec<Found>> {
+/// Appends to `found` the vertices that the edges of one queued vertex lead to and that were
+/// not known.
+fn walk_from(
+    rows: &Rows,
+    known: &Known,
+    local: &Overlay,
+    leaving: Leaving,
+    scratch: &mut Scratch,
+    found: &mut Vec<Found>,
+) -> Result<()> {
     let Leaving {
         v,
         keep_slacks,
@@ -263,9 +282,7 @@ fn walk_from(rows: &Rows, known: &Known, local: &Overlay, leaving: Leaving) -> R
     if !exact.is_empty() && slack_at_v.is_none() {
         slack_at_v = Some(rows.slacks_f64(vert));
     }
-    let mut found = Vec::new();
-    let mut cands: Vec<(usize, bool)> = Vec::new();
-    let mut key: Vec<usize> = Vec::new();
+    let Scratch { cands, key } = scratch;
     for j in walked {
         let edge = &edges[j];
         let col = exact.iter().position(|&c| c == j);
@@ -273,15 +290,11 @@ fn walk_from(rows: &Rows, known: &Known, local: &Overlay, leaving: Leaving) -> R
             (Some(c), Some(d)) => {
                 let sl = slack_at_v.as_deref().expect("the slacks at the vertex");
                 let along_d = &along.as_slice()[c * m..(c + 1) * m];
-                let Some(hit) = first_hit(
-                    rows,
-                    along_d,
-                    along_err[c],
-                    sl,
-                    &edge.basis,
-                    &mut cands,
-                    |i| (rows.slack(i, vert), rows.dot(i, d)),
-                ) else {
+                let Some(hit) =
+                    first_hit(rows, along_d, along_err[c], sl, &edge.basis, cands, |i| {
+                        (rows.slack(i, vert), rows.dot(i, d))
+                    })
+                else {
                     return Err(PolytopeError::Unbounded);
                 };
                 (hit, None)
@@ -337,8 +350,8 @@ fn walk_from(rows: &Rows, known: &Known, local: &Overlay, leaving: Leaving) -> R
                 let sl = slack_at_v.as_deref().expect("the slacks at the vertex");
                 let along_d = &along.as_slice()[c * m..(c + 1) * m];
                 let moved = rows.slacks_moved(sl, along_d, along_err[c], t, vert);
-                rows.active_given(&ahead, moved, &key)
-                    .filter(|(act, _)| *act == key)
+                rows.active_given(&ahead, moved, key)
+                    .filter(|(act, _)| act == key)
                     .map(|(act, sl)| (ahead, act, sl))
             }
             _ => None,
@@ -346,16 +359,16 @@ fn walk_from(rows: &Rows, known: &Known, local: &Overlay, leaving: Leaving) -> R
         let (y, act, y_slacks, pivot) = match chained {
             Some((y, act, sl)) => (y, act, sl, true),
             None => {
-                let Some(y) = rows.basic_solution(&key) else {
+                let Some(y) = rows.basic_solution(key) else {
                     continue;
                 };
                 if known.index.find(&y, &known.verts).is_some() {
                     continue;
                 }
-                let Some((act, sl)) = rows.active_if_feasible_on(&y, &key) else {
+                let Some((act, sl)) = rows.active_if_feasible_on(&y, key) else {
                     continue; // the edge's line leaves the set before it reaches y
                 };
-                let pivot = young && act == key;
+                let pivot = young && act == *key;
                 (y, act, sl, pivot)
             }
         };
@@ -372,7 +385,7 @@ fn walk_from(rows: &Rows, known: &Known, local: &Overlay, leaving: Leaving) -> R
             came_by: edge.basis.clone(),
         });
     }
-    Ok(found)
+    Ok(())
 }
 
 #[cfg(test)]
