@@ -4,7 +4,8 @@
 //! Each queued vertex's edges are walked against what is known (`Known`): its far ends that
 //! are new are returned, not inserted, and a serial commit in queue order inserts them,
 //! dropping any found twice. A single vertex per round is the serial walk. On large inputs
-//! (rows × q at least [`PARALLEL_WORK`]) a round takes [`BATCH`] vertices, cuts them into one
+//! (rows × q at least [`PARALLEL_WORK`], and more than one rayon thread; `RAYON_NUM_THREADS`
+//! sets their number) a round takes [`BATCH`] vertices, cuts them into one
 //! contiguous chunk per thread, and each chunk is walked in order, aware of its own finds
 //! (`Overlay`), so that only the chunks' finds of each other are walked twice (about 4 % more
 //! walks on the 6-D rounded hulls). The commit order is the queue order and a vertex is kept
