@@ -62,21 +62,9 @@ impl Canonical {
         if frame.rank() < n {
             return None;
         }
-        let mut a = DMatrix::zeros(2 * n, n);
-        let mut b = DVector::zeros(2 * n);
-        for i in 0..n {
-            a[(i, i)] = 1.0;
-            b[i] = hi[i];
-            a[(n + i, i)] = -1.0;
-            b[n + i] = -lo[i];
-        }
         Some(Self {
-            h: HRep {
-                a,
-                b,
-                ae: DMatrix::zeros(0, n),
-                be: DVector::zeros(0),
-            },
+            // the box's rows are already unit normals, each a facet
+            h: HRep::boxed(lo, hi).ok()?,
             vertices,
             frame: Some(frame),
         })
