@@ -262,10 +262,12 @@ fn walk_from(
                 .is_none()
         })
         .filter(|&j| {
-            local
-                .ridges
-                .far_end(usize::MAX, &edges[j].basis, &local.acts)
-                .is_none()
+            // (the serial walk's overlay is always empty: no hash to compute)
+            local.acts.is_empty()
+                || local
+                    .ridges
+                    .far_end(usize::MAX, &edges[j].basis, &local.acts)
+                    .is_none()
         })
         .collect();
     // A·d for every exact direction walked, at once, before any ratio test: the rows are
@@ -323,7 +325,8 @@ fn walk_from(
         key.extend_from_slice(&edge.basis);
         let at = key.partition_point(|&r| r < hit.row);
         key.insert(at, hit.row);
-        if known.by_rows.contains_key(key.as_slice()) || local.by_rows.contains_key(key.as_slice())
+        if known.by_rows.contains_key(key.as_slice())
+            || (!local.acts.is_empty() && local.by_rows.contains_key(key.as_slice()))
         {
             continue;
         }
