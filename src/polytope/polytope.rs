@@ -73,11 +73,11 @@ impl Polytope {
 
     /// The box `lo ≤ x ≤ hi` (empty if some lo > hi; flat where lo = hi).
     pub fn boxed(lo: &[f64], hi: &[f64]) -> Result<Self> {
-        let h = HRep::boxed(lo, hi)?;
-        // a full-dimensional box is its own canonical form: no LP, no polar hull
+        // a full-dimensional box is its own canonical form: no LP, no polar hull; anything
+        // else (and bad input, which HRep::boxed names) goes the general way
         Ok(match Canonical::of_box(lo, hi) {
             Some(c) => Self::from_canonical(lo.len(), c),
-            None => Self::from_hrep(h),
+            None => Self::from_hrep(HRep::boxed(lo, hi)?),
         })
     }
 

@@ -232,23 +232,10 @@ pub(super) fn step(h: &HRep, exact: Option<&HRep>) -> Result<Step> {
             Err(PolytopeError::Unbounded)
         };
     }
-    let m = rows.len();
-    // Chebyshev LP: max t s.t. aᵢ·y + t ≤ bᵢ (t free)
-    let mut a = DMatrix::zeros(m, q + 1);
-    let mut b = vec![0.0; m];
-    for (k, (_, r, rhs)) in rows.iter().enumerate() {
-        for j in 0..q {
-            a[(k, j)] = r[j];
-        }
-        a[(k, q)] = 1.0;
-        b[k] = *rhs;
-    }
-    let mut c = vec![0.0; q + 1];
-    c[q] = -1.0;
     // visibly rounded rows go to the walk, which needs only a point well inside the set: the
     // active-set method of `centre` gives one, and its radius, computed from the rows, shows
     // the set neither empty nor thin; anything less clear is left to the LP. The radius it
-    // reports is a lower bound of the Chebyshev radius, so the thin test below stays sound
+    // reports is a lower bound of the Chebyshev radius, so a set it calls full is full
     let walked = h.n_eq() == 0 && exact.is_some_and(|e| e.dim() == q && rounded::looks_rounded(e));
     // the polar hull instead wants a central point: the analytic centre, reached from the
     // Chebyshev point by Newton steps (`centre`); if they fail, the LP answers
@@ -263,7 +250,7 @@ pub(super) fn step(h: &HRep, exact: Option<&HRep>) -> Result<Step> {
         });
     let (y, t) = match fast {
         Some(found) => found,
-        None => match solve(None, &c, &a, &b, &DMatrix::zeros(0, q + 1), &[])? {
+        None => match chebyshev_lp(&rows, q)? {
             LpStatus::Optimal { x, .. } => (DVector::from_column_slice(&x[..q]), x[q]),
             LpStatus::Unbounded => return Err(PolytopeError::Unbounded),
             LpStatus::Infeasible => return Ok(Step::Empty),
@@ -277,6 +264,24 @@ pub(super) fn step(h: &HRep, exact: Option<&HRep>) -> Result<Step> {
     }
     let exact = exact.filter(|_| h.n_eq() == 0);
     dual_hull(h, &frame, &rows, &y, q, scale, exact, walked).map(|c| Step::Done(Box::new(c)))
+}
+
+/// The Chebyshev LP, max t s.t. aᵢ·y + t ≤ bᵢ (t free), by Clarabel: built only when the
+/// active-set method of `centre` leaves the question open.
+fn chebyshev_lp(rows: &[(usize, DVector<f64>, f64)], q: usize) -> Result<LpStatus> {
+    let m = rows.len();
+    let mut a = DMatrix::zeros(m, q + 1);
+    let mut b = vec![0.0; m];
+    for (k, (_, r, rhs)) in rows.iter().enumerate() {
+        for j in 0..q {
+            a[(k, j)] = r[j];
+        }
+        a[(k, q)] = 1.0;
+        b[k] = *rhs;
+    }
+    let mut c = vec![0.0; q + 1];
+    c[q] = -1.0;
+    solve(None, &c, &a, &b, &DMatrix::zeros(0, q + 1), &[])
 }
 
 /// The radius (relative to the set's scale) above which the active-set interior point is
