@@ -39,8 +39,7 @@ fn find(parent: &mut [u32], mut x: u32) -> u32 {
 }
 
 fn dist(pts: &[f64], d: usize, normal: &[f64], offset: f64, p: u32) -> f64 {
-    let x = &pts[p as usize * d..(p as usize + 1) * d];
-    normal.iter().zip(x).map(|(a, b)| a * b).sum::<f64>() - offset
+    super::quickhull::dot(normal, &pts[p as usize * d..(p as usize + 1) * d]) - offset
 }
 
 /// Merge coplanar simplices of `hull` (whose points are `pts`, row-major) and find the vertices.
@@ -161,6 +160,29 @@ pub fn rank_at_least<'a>(vectors: impl Iterator<Item = &'a [f64]>, d: usize, k: 
     if k == 0 {
         return true;
     }
+    // the small dimensions with their loops unrolled (this test runs once per vertex
+    // candidate); the same operations in the same order, so the same decisions
+    match d {
+        2 => rank_fixed::<2>(vectors, k),
+        3 => rank_fixed::<3>(vectors, k),
+        4 => rank_fixed::<4>(vectors, k),
+        5 => rank_fixed::<5>(vectors, k),
+        6 => rank_fixed::<6>(vectors, k),
+        _ => rank_in::<M>(vectors, d, k),
+    }
+}
+
+fn rank_fixed<'a, const D: usize>(vectors: impl Iterator<Item = &'a [f64]>, k: usize) -> bool {
+    rank_in::<D>(vectors, D, k)
+}
+
+/// Modified Gram–Schmidt, twice, in buffers of `M ≥ d` coordinates.
+#[inline(always)]
+fn rank_in<'a, const M: usize>(
+    vectors: impl Iterator<Item = &'a [f64]>,
+    d: usize,
+    k: usize,
+) -> bool {
     let mut basis = [[0.0f64; M]; M];
     let mut rank = 0;
     for v in vectors {

@@ -45,6 +45,7 @@ pub mod polytope;
 pub mod pontryagin;
 pub mod quickhull;
 pub mod reach;
+mod ridges;
 pub mod simplify;
 pub mod tolerance;
 pub mod transform;

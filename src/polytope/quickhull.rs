@@ -10,11 +10,11 @@
 //! ridge matching, [`quickhull`] reports it and the caller retries with a larger tolerance.
 
 use super::error::{PolytopeError, Result};
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
+use super::ridges::{RidgeKey, RidgeTable, LONG_IDS};
 
 /// Largest dimension the kernel supports (ridge keys are fixed-size arrays).
 pub const MAX_DIM: usize = 12;
+const _: () = assert!(LONG_IDS + 2 >= MAX_DIM, "a ridge name holds d − 2 ids");
 
 /// The simplicial hull: `nf` facets, each with `dim` vertices, neighbours and a normal.
 #[derive(Debug, Clone)]
@@ -51,50 +51,6 @@ impl SimplicialHull {
         &self.normals[f * self.dim..(f + 1) * self.dim]
     }
 }
-
-/// FxHash-style mixing for small integer keys: deterministic, no per-process seed.
-#[derive(Default)]
-struct RidgeHasher(u64);
-impl Hasher for RidgeHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = (self.0.rotate_left(5) ^ b as u64).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-        }
-    }
-    fn write_u32(&mut self, x: u32) {
-        self.0 = (self.0.rotate_left(5) ^ x as u64).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-    fn write_u128(&mut self, x: u128) {
-        let m = (x as u64) ^ ((x >> 64) as u64).rotate_left(29);
-        self.0 = (self.0.rotate_left(5) ^ m).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-}
-/// The d − 2 non-apex vertices of a ridge through the apex, sorted, packed: up to four ids
-/// (d ≤ 6) in one u128 — the common case — else the full array.
-#[derive(Clone, Copy, PartialEq, Eq, Hash)]
-enum RidgeKey {
-    Packed(u128),
-    Long([u32; MAX_DIM]),
-}
-impl RidgeKey {
-    fn new(ids: &[u32]) -> Self {
-        if ids.len() <= 4 {
-            let mut k: u128 = 0;
-            for &x in ids {
-                k = (k << 32) | x as u128;
-            }
-            RidgeKey::Packed(k)
-        } else {
-            let mut a = [u32::MAX; MAX_DIM];
-            a[..ids.len()].copy_from_slice(ids);
-            RidgeKey::Long(a)
-        }
-    }
-}
-type RidgeMap = HashMap<RidgeKey, (u32, u32), BuildHasherDefault<RidgeHasher>>;
 
 const DEAD: u32 = u32::MAX;
 
@@ -209,7 +165,7 @@ pub fn quickhull(
     let mut visible: Vec<u32> = Vec::new();
     let mut horizon: Vec<(u32, u32)> = Vec::new();
     let mut created: Vec<u32> = Vec::new();
-    let mut ridges = RidgeMap::default();
+    let mut ridges = RidgeTable::new();
     let mut orphans: Vec<u32> = Vec::new();
     // orphans that were outside a visible facet but are outside no new facet: in exact
     // arithmetic they are inside the new hull; with tolerances in the visibility test one can
@@ -260,7 +216,7 @@ pub fn quickhull(
             }
             // cone of new facets over the horizon ridges
             created.clear();
-            ridges.clear();
+            ridges.start(horizon.len() * (d - 1));
             let mut vs = vec![0u32; d];
             let mut ns = vec![0u32; d];
             for &(g, j) in &horizon {
@@ -290,25 +246,20 @@ pub fn quickhull(
                             c += 1;
                         }
                     }
-                    key[..c].sort_unstable();
+                    sort_ids(&mut key[..c]);
                     let key = RidgeKey::new(&key[..c]);
-                    match ridges.remove(&key) {
-                        Some((of, os)) => {
-                            w.nbrs[nf as usize * d + s] = of;
-                            w.nbrs[of as usize * d + os as usize] = nf;
-                        }
-                        None => {
-                            ridges.insert(key, (nf, s as u32));
-                        }
+                    if let Some((of, os)) = ridges.meet(key, nf, s as u32) {
+                        w.nbrs[nf as usize * d + s] = of;
+                        w.nbrs[of as usize * d + os as usize] = nf;
                     }
                 }
                 created.push(nf);
             }
-            if !ridges.is_empty() {
+            if ridges.unmatched() > 0 {
                 return Err(PolytopeError::Numerical(format!(
                     "horizon of {} ridges is not closed ({} unmatched)",
                     horizon.len(),
-                    ridges.len()
+                    ridges.unmatched()
                 )));
             }
             // hand the visible facets' outside points to the new facets
@@ -382,6 +333,7 @@ pub fn quickhull(
         } else {
             (Vec::new(), f64::NEG_INFINITY)
         };
+        let live = LiveFacets::of(&w);
         for q in candidates {
             let q = q as usize;
             if radius > 0.0 {
@@ -392,15 +344,8 @@ pub fn quickhull(
                     continue;
                 }
             }
-            let mut best = (RECOVERY_FACTOR * tol, usize::MAX);
-            for f in 0..w.alive.len() {
-                if w.alive[f] {
-                    let dq = w.dist(f, q);
-                    if dq > best.0 {
-                        best = (dq, f);
-                    }
-                }
-            }
+            let x = &w.pts[q * d..(q + 1) * d];
+            let best = live.farthest_above(x, RECOVERY_FACTOR * tol);
             if best.1 != usize::MAX {
                 if w.outside[best.1].is_empty() {
                     pending.push(best.1 as u32);
@@ -418,12 +363,100 @@ pub fn quickhull(
     Ok(w.finish())
 }
 
+/// The live facets packed in blocks of [`LANES`], each block coordinate by coordinate, for
+/// the recovery pass: a dense product of the candidate points with every facet, whose
+/// maximum is almost always below the threshold. The last block is padded with facets at
+/// offset +∞, which are never the farthest.
+struct LiveFacets {
+    ids: Vec<u32>,
+    d: usize,
+    /// Block k, coordinate j, lane l: `blocks[(k·d + j)·LANES + l]`.
+    blocks: Vec<f64>,
+    offsets: Vec<f64>,
+}
+
+/// Facets taken together by the recovery pass's maximum (registers of partial maxima).
+const LANES: usize = 4;
+
+impl LiveFacets {
+    fn of(w: &Work<'_>) -> Self {
+        let d = w.d;
+        let ids: Vec<u32> = (0..w.alive.len() as u32)
+            .filter(|&f| w.alive[f as usize])
+            .collect();
+        let nb = ids.len().div_ceil(LANES);
+        let mut blocks = vec![0.0; nb * d * LANES];
+        let mut offsets = vec![f64::INFINITY; nb * LANES];
+        for (slot, &f) in ids.iter().enumerate() {
+            let (k, l) = (slot / LANES, slot % LANES);
+            for j in 0..d {
+                blocks[(k * d + j) * LANES + l] = w.normals[f as usize * d + j];
+            }
+            offsets[slot] = w.offsets[f as usize];
+        }
+        Self {
+            ids,
+            d,
+            blocks,
+            offsets,
+        }
+    }
+
+    /// The facet x is farthest outside of, when that distance exceeds `above` (the first such
+    /// facet on ties), as (distance, facet id); else (`above`, `usize::MAX`). The distances
+    /// are summed over the coordinates in order, as [`Work::dist`] does, so they are its own.
+    fn farthest_above(&self, x: &[f64], above: f64) -> (f64, usize) {
+        let d = self.d;
+        let mut best = (above, usize::MAX);
+        for (k, (block, offs)) in self
+            .blocks
+            .chunks_exact(d * LANES)
+            .zip(self.offsets.chunks_exact(LANES))
+            .enumerate()
+        {
+            let mut acc = [0.0f64; LANES];
+            for (col, &xj) in block.chunks_exact(LANES).zip(x) {
+                for l in 0..LANES {
+                    acc[l] += col[l] * xj;
+                }
+            }
+            let mut hit = false;
+            for l in 0..LANES {
+                acc[l] -= offs[l];
+                hit |= acc[l] > best.0;
+            }
+            // rare: a facet of this block is farther than the best so far; in lane order
+            if hit {
+                for (l, &v) in acc.iter().enumerate() {
+                    if v > best.0 {
+                        best = (v, self.ids[k * LANES + l] as usize);
+                    }
+                }
+            }
+        }
+        best
+    }
+}
+
+/// Sorts the few vertex ids of a ridge name (d − 2 of them) by insertion.
+fn sort_ids(ids: &mut [u32]) {
+    for i in 1..ids.len() {
+        let mut j = i;
+        while j > 0 && ids[j - 1] > ids[j] {
+            ids.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+}
+
 impl Work<'_> {
+    #[inline]
     fn dist(&self, f: usize, p: usize) -> f64 {
         let d = self.d;
-        let n = &self.normals[f * d..(f + 1) * d];
-        let x = &self.pts[p * d..(p + 1) * d];
-        n.iter().zip(x).map(|(a, b)| a * b).sum::<f64>() - self.offsets[f]
+        dot(
+            &self.normals[f * d..(f + 1) * d],
+            &self.pts[p * d..(p + 1) * d],
+        ) - self.offsets[f]
     }
 
     fn new_facet(&mut self, vs: &[u32], ns: &[u32]) -> Result<u32> {
@@ -439,7 +472,7 @@ impl Work<'_> {
         let mut off = 0.0;
         for &v in vs {
             let x = &self.pts[v as usize * d..(v as usize + 1) * d];
-            off += (0..d).map(|j| normal[j] * x[j]).sum::<f64>();
+            off += dot(&normal[..d], x);
         }
         off /= d as f64;
         let id = match self.free.pop() {
@@ -500,6 +533,26 @@ impl Work<'_> {
             out.offsets.push(self.offsets[i]);
         }
         out
+    }
+}
+
+/// a · b, summed left to right (so bit for bit the plain iterator sum), with the loop unrolled
+/// for the dimensions 2–6 of nearly every hull: the point–facet distance is the kernel's
+/// innermost operation, and a loop over a run-time length of 4 is not unrolled.
+#[inline(always)]
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    #[inline(always)]
+    fn fixed<const D: usize>(a: &[f64], b: &[f64]) -> f64 {
+        let (a, b): (&[f64; D], &[f64; D]) = (a.try_into().unwrap(), b.try_into().unwrap());
+        a.iter().zip(b).map(|(x, y)| x * y).sum()
+    }
+    match a.len() {
+        2 => fixed::<2>(a, b),
+        3 => fixed::<3>(a, b),
+        4 => fixed::<4>(a, b),
+        5 => fixed::<5>(a, b),
+        6 => fixed::<6>(a, b),
+        _ => a.iter().zip(b).map(|(x, y)| x * y).sum(),
     }
 }
 

@@ -10,7 +10,10 @@ use crate::polytope::hrep::HRep;
 use crate::polytope::hull::{full_hull, lift_rows};
 use crate::polytope::quickhull::Check;
 use crate::polytope::tolerance::{DIST_TOL, DUP_TOL, MIN_SCALE};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::allocator::Allocator;
+use nalgebra::{
+    DMatrix, DVector, DefaultAllocator, DimMin, DimName, OMatrix, OVector, U2, U3, U4, U5, U6,
+};
 
 /// Refined vertices closer than this (relative to the rescaled set, whose rows have
 /// max |bᵢ| = 1) are one vertex.
@@ -31,6 +34,18 @@ pub(super) fn refine(
     if idx.len() < q {
         return false;
     }
+    // a simple vertex of a small dimension: the same LU on the stack (nalgebra's algorithm
+    // is generic in the dimension, so the answer is the heap version's, bit for bit)
+    if idx.len() == q {
+        match q {
+            2 => return refine_square::<U2>(rows, idx, y),
+            3 => return refine_square::<U3>(rows, idx, y),
+            4 => return refine_square::<U4>(rows, idx, y),
+            5 => return refine_square::<U5>(rows, idx, y),
+            6 => return refine_square::<U6>(rows, idx, y),
+            _ => {}
+        }
+    }
     let a = DMatrix::from_fn(idx.len(), q, |i, j| rows[idx[i]].0[j]);
     let b = DVector::from_fn(idx.len(), |i, _| rows[idx[i]].1);
     // a simple vertex (exactly q rows) is a square solve; a degenerate one, least squares
@@ -40,12 +55,39 @@ pub(super) fn refine(
         a.clone().svd(true, true).solve(&b, 1e-14).map_err(|_| ())
     };
     match sol {
-        Ok(sol) if (&sol - &*y).amax() <= 1e-6 && (&a * &sol - &b).amax() <= 1e-3 * ACTIVE_TOL => {
+        Ok(sol) if accept((&sol - &*y).amax(), (&a * &sol - &b).amax()) => {
             *y = sol;
             true
         }
         _ => false,
     }
+}
+
+/// A refined point is taken when it moved by little and meets its rows to rounding.
+fn accept(moved: f64, residual: f64) -> bool {
+    moved <= 1e-6 && residual <= 1e-3 * ACTIVE_TOL
+}
+
+/// [`refine`] of exactly `Q` rows, with the matrices on the stack.
+fn refine_square<Q>(rows: &[(&DVector<f64>, f64)], idx: &[usize], y: &mut DVector<f64>) -> bool
+where
+    Q: DimName + DimMin<Q, Output = Q>,
+    DefaultAllocator: Allocator<Q, Q> + Allocator<Q>,
+{
+    let a = OMatrix::<f64, Q, Q>::from_fn(|i, j| rows[idx[i]].0[j]);
+    let b = OVector::<f64, Q>::from_fn(|i, _| rows[idx[i]].1);
+    let Some(sol) = a.clone().lu().solve(&b) else {
+        return false;
+    };
+    let moved = sol
+        .iter()
+        .zip(y.iter())
+        .fold(0.0_f64, |m, (s, x)| m.max((s - x).abs()));
+    if accept(moved, (&a * &sol - &b).amax()) {
+        y.copy_from_slice(sol.as_slice());
+        return true;
+    }
+    false
 }
 
 /// Indices of the points that have no earlier point within `tol` (∞-norm), in order: a sweep

@@ -64,7 +64,7 @@ impl Residuals {
             // most blocks hold no active row: one vectorised test passes them over
             let any_active = res.iter().fold(false, |any, &r| any | (r >= -tol));
             for (w, &r) in lanes.iter_mut().zip(res) {
-                *w = w.max(r);
+                *w = if r > *w { r } else { *w };
             }
             if any_active {
                 active.extend(

@@ -1,0 +1,159 @@
+//! The ridge matching of quickhull's cone: every new facet joins the apex to one horizon
+//! ridge, and its d − 1 other ridges pass through the apex. Each of those is shared by
+//! exactly two new facets, which must be made neighbours; a ridge through the apex is named
+//! by its d − 2 other vertices, sorted.
+//!
+//! The names are matched in a small open-addressing table that lives for one apex. It is
+//! sized to twice the number of names the cone can give (horizon × (d − 1)), so probes are
+//! short, and its slots carry the apex's generation instead of being cleared. A name seen
+//! the second time is matched and its slot is left as matched (a tombstone): the table never
+//! moves entries, so a third sighting of the same name (a broken horizon) is stored as a new,
+//! unmatched entry and counted, exactly as a map that removes matched names would do.
+//! (`std`'s `HashMap` did the same work at about three times the cost: the derived hash fed
+//! the enum's tag byte by byte, and its entries of 64 bytes were moved on removal.)
+
+/// Most ids of a long name: the kernel's largest dimension, 12, has names of 10 ids.
+pub(super) const LONG_IDS: usize = 12;
+
+/// The d − 2 non-apex vertices of a ridge through the apex, sorted, packed: up to four ids
+/// (d ≤ 6) in one u128 — the common case — else the full array.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(super) enum RidgeKey {
+    Packed(u128),
+    Long([u32; LONG_IDS]),
+}
+
+impl RidgeKey {
+    /// The key of the sorted vertex ids `ids`.
+    pub(super) fn new(ids: &[u32]) -> Self {
+        if ids.len() <= 4 {
+            let mut k: u128 = 0;
+            for &x in ids {
+                k = (k << 32) | x as u128;
+            }
+            RidgeKey::Packed(k)
+        } else {
+            let mut a = [u32::MAX; LONG_IDS];
+            a[..ids.len()].copy_from_slice(ids);
+            RidgeKey::Long(a)
+        }
+    }
+
+    /// Multiplicative (Fibonacci) mixing of the ids: deterministic, no per-process seed.
+    fn hash(&self) -> u64 {
+        const K: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mix = |h: u64, x: u64| (h.rotate_left(23) ^ x).wrapping_mul(K);
+        match self {
+            RidgeKey::Packed(k) => mix(mix(0, *k as u64), (*k >> 64) as u64),
+            RidgeKey::Long(a) => a.iter().fold(0, |h, &x| mix(h, x as u64)),
+        }
+    }
+}
+
+/// One slot: the name, the facet that first gave it and the slot of that facet's neighbour
+/// across it; `generation` says whether the slot is in use for the current apex.
+#[derive(Clone, Copy)]
+struct Slot {
+    key: RidgeKey,
+    facet: u32,
+    opposite: u32,
+    generation: u32,
+    matched: bool,
+}
+
+/// The ridge table of one apex at a time ([`RidgeTable::start`] begins the next).
+pub(super) struct RidgeTable {
+    slots: Vec<Slot>,
+    generation: u32,
+    unmatched: usize,
+}
+
+impl RidgeTable {
+    pub(super) fn new() -> Self {
+        Self {
+            slots: Vec::new(),
+            generation: 0,
+            unmatched: 0,
+        }
+    }
+
+    /// Empties the table for a cone that gives at most `names` ridge names.
+    pub(super) fn start(&mut self, names: usize) {
+        let want = (2 * names).next_power_of_two().max(16);
+        self.generation = self.generation.wrapping_add(1);
+        if want > self.slots.len() || self.generation == 0 {
+            let empty = Slot {
+                key: RidgeKey::Packed(0),
+                facet: 0,
+                opposite: 0,
+                generation: 0,
+                matched: false,
+            };
+            self.slots = vec![empty; want.max(self.slots.len())];
+            self.generation = 1;
+        }
+        self.unmatched = 0;
+    }
+
+    /// The facet and slot that gave `key` before, now matched with (facet, opposite); or
+    /// `None`, when this is its first sighting, which is stored.
+    pub(super) fn meet(&mut self, key: RidgeKey, facet: u32, opposite: u32) -> Option<(u32, u32)> {
+        let mask = self.slots.len() - 1;
+        let mut i = key.hash() as usize & mask;
+        loop {
+            let s = &mut self.slots[i];
+            if s.generation != self.generation {
+                *s = Slot {
+                    key,
+                    facet,
+                    opposite,
+                    generation: self.generation,
+                    matched: false,
+                };
+                self.unmatched += 1;
+                return None;
+            }
+            if !s.matched && s.key == key {
+                s.matched = true;
+                self.unmatched -= 1;
+                return Some((s.facet, s.opposite));
+            }
+            i = (i + 1) & mask;
+        }
+    }
+
+    /// Names seen once only since [`RidgeTable::start`]: zero for a closed horizon.
+    pub(super) fn unmatched(&self) -> usize {
+        self.unmatched
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pairs_match_once_and_a_third_sighting_is_unmatched() {
+        for ids_len in [2usize, 4, 6] {
+            let mut t = RidgeTable::new();
+            t.start(100);
+            let key =
+                |k: u32| RidgeKey::new(&(0..ids_len as u32).map(|j| k * 7 + j).collect::<Vec<_>>());
+            for k in 0..100 {
+                assert_eq!(t.meet(key(k), k, 1), None);
+            }
+            for k in (0..100).rev() {
+                assert_eq!(t.meet(key(k), 1000 + k, 2), Some((k, 1)));
+            }
+            assert_eq!(t.unmatched(), 0);
+            // the same name a third time is a new entry, left unmatched
+            assert_eq!(t.meet(key(5), 9, 0), None);
+            assert_eq!(t.unmatched(), 1);
+            // the next apex starts empty, without clearing
+            t.start(10);
+            assert_eq!(t.unmatched(), 0);
+            assert_eq!(t.meet(key(5), 3, 0), None);
+            assert_eq!(t.meet(key(5), 4, 1), Some((3, 0)));
+        }
+    }
+}
