@@ -25,8 +25,6 @@ pub struct MergedFacets {
     pub offsets: Vec<f64>,
     /// Point indices lying on each facet (vertices of its simplices), sorted.
     pub members: Vec<Vec<u32>>,
-    /// Indices of the extreme points, sorted.
-    pub vertices: Vec<u32>,
 }
 
 fn find(parent: &mut [u32], mut x: u32) -> u32 {
@@ -42,7 +40,7 @@ fn dist(pts: &[f64], d: usize, normal: &[f64], offset: f64, p: u32) -> f64 {
     super::quickhull::dot(normal, &pts[p as usize * d..(p as usize + 1) * d]) - offset
 }
 
-/// Merge coplanar simplices of `hull` (whose points are `pts`, row-major) and find the vertices.
+/// Merge coplanar simplices of `hull` (whose points are `pts`, row-major) into facets.
 pub fn merge(hull: &SimplicialHull, pts: &[f64], tol: f64) -> MergedFacets {
     let d = hull.dim;
     let nf = hull.len();
@@ -105,26 +103,30 @@ pub fn merge(hull: &SimplicialHull, pts: &[f64], tol: f64) -> MergedFacets {
             .fold(f64::NEG_INFINITY, f64::max);
         offsets.push(off);
     }
-    // facets through each hull point
-    let npts = pts.len() / d;
+    MergedFacets {
+        normals,
+        offsets,
+        members,
+    }
+}
+
+/// The extreme points among the `npts` points of a merged hull of dimension d, sorted: those
+/// whose facets' normals span R^d. (Vertex enumeration needs only the facets, so this is not
+/// part of [`merge`].)
+pub fn extreme_points(m: &MergedFacets, npts: usize, d: usize) -> Vec<u32> {
     let mut incident: Vec<Vec<u32>> = vec![Vec::new(); npts];
-    for (gi, m) in members.iter().enumerate() {
-        for &p in m {
+    for (gi, mem) in m.members.iter().enumerate() {
+        for &p in mem {
             incident[p as usize].push(gi as u32);
         }
     }
     let mut vertices = Vec::new();
     for (p, inc) in incident.iter().enumerate() {
-        if inc.len() >= d && full_rank(inc.iter().map(|&g| normals[g as usize].as_slice()), d) {
+        if inc.len() >= d && full_rank(inc.iter().map(|&g| m.normals[g as usize].as_slice()), d) {
             vertices.push(p as u32);
         }
     }
-    MergedFacets {
-        normals,
-        offsets,
-        members,
-        vertices,
-    }
+    vertices
 }
 
 /// Unit normal of the hyperplane best fitting the points `idx` (None if the SVD fails).

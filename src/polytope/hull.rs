@@ -9,7 +9,7 @@
 use super::affine::{affine_frame, AffineFrame};
 use super::canonical::Canonical;
 use super::error::{PolytopeError, Result};
-use super::facets::{full_rank, merge, MergedFacets};
+use super::facets::{extreme_points, full_rank, merge, MergedFacets};
 use super::hrep::HRep;
 use super::quickhull::{quickhull, Check, SimplicialHull};
 use super::tolerance::{point_scale, DIST_TOL};
@@ -31,14 +31,25 @@ pub fn full_hull(
     tol: f64,
     check: Check,
 ) -> Result<(SimplicialHull, MergedFacets)> {
+    let (h, t) = simplicial_hull(pts, r, simplex, tol, check)?;
+    let m = merge(&h, pts, t);
+    Ok((h, m))
+}
+
+/// Quickhull alone (for callers that use its simplices, not the facets), with the retries of
+/// [`full_hull`]; also gives the tolerance that succeeded.
+pub fn simplicial_hull(
+    pts: &[f64],
+    r: usize,
+    simplex: &[usize],
+    tol: f64,
+    check: Check,
+) -> Result<(SimplicialHull, f64)> {
     let mut t = tol;
     let mut last = None;
     for _ in 0..=RETRIES {
         match quickhull(pts, r, simplex, t, check) {
-            Ok(h) => {
-                let m = merge(&h, pts, t);
-                return Ok((h, m));
-            }
+            Ok(h) => return Ok((h, t)),
             Err(e @ PolytopeError::Numerical(_)) => {
                 last = Some(e);
                 t *= 10.0;
@@ -102,8 +113,7 @@ fn hull_with(points: &DMatrix<f64>, check: Check) -> Result<Canonical> {
                     incident[p as usize].push(i);
                 }
             }
-            let v: Vec<usize> = m
-                .vertices
+            let v: Vec<usize> = extreme_points(&m, k, r)
                 .iter()
                 .map(|&p| p as usize)
                 .filter(|&p| {

@@ -47,7 +47,7 @@
 use super::affine::affine_frame;
 use super::error::{PolytopeError, Result};
 use super::hrep::HRep;
-use super::hull::full_hull;
+use super::hull::simplicial_hull;
 use super::lp::{solve, solve_with_dual, LpStatus};
 use super::quickhull::Check;
 use super::tolerance::{point_scale, DIST_TOL, FLAT_TOL, MIN_SCALE};
@@ -422,7 +422,7 @@ fn boundary(points: &[DVector<f64>], scale: f64) -> Result<Boundary> {
         )));
     }
     let pts: Vec<f64> = points.iter().flat_map(|p| p.iter().copied()).collect();
-    let (hull, _) = full_hull(&pts, n, &frame.simplex, tol, Check::AllPoints)?;
+    let (hull, _) = simplicial_hull(&pts, n, &frame.simplex, tol, Check::AllPoints)?;
     let mut at = vec![Vec::new(); points.len()];
     let mut dirs = Vec::with_capacity(hull.len());
     let mut offs = Vec::with_capacity(hull.len());

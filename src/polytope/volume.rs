@@ -16,7 +16,7 @@
 
 use super::affine::affine_frame;
 use super::error::Result;
-use super::hull::full_hull;
+use super::hull::simplicial_hull;
 use super::polytope::Polytope;
 use super::quickhull::Check;
 use super::tolerance::{point_scale, DIST_TOL};
@@ -50,7 +50,7 @@ impl Polytope {
         let pts: Vec<f64> = (0..k)
             .flat_map(|j| z.column(j).iter().copied().collect::<Vec<_>>())
             .collect();
-        let (hull, _) = full_hull(&pts, n, &frame.simplex, tol, Check::AllPoints)?;
+        let (hull, _) = simplicial_hull(&pts, n, &frame.simplex, tol, Check::AllPoints)?;
         let centre = &hull.interior;
         let fact: f64 = (1..=n).map(|x| x as f64).product();
         let mut m = DMatrix::zeros(n, n);

@@ -511,14 +511,10 @@ pub(super) fn one_d_dual(
         offsets: vec![],
         interior: vec![],
     };
-    let mut vertices = vec![lo as u32, hi as u32];
-    vertices.sort_unstable();
-    vertices.dedup();
     let merged = crate::polytope::facets::MergedFacets {
         normals: vec![vec![1.0], vec![-1.0]],
         offsets: vec![w[hi], -w[lo]],
         members: vec![vec![hi as u32], vec![lo as u32]],
-        vertices,
     };
     (hull, merged)
 }

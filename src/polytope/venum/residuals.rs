@@ -19,7 +19,9 @@ const BLOCK: usize = 8;
 
 /// The rows `A y ≤ b` (unit rows, rescaled to max |bᵢ| = 1), stored for the residual pass.
 pub(super) struct Residuals {
-    /// A column by column: column k is `a_cm[k·m .. (k + 1)·m]`.
+    /// A column by column, each column padded to a whole number of blocks: column k is
+    /// `a_cm[k·mp .. (k + 1)·mp]`. The padding rows are 0 with bᵢ = +∞, so their residual
+    /// is −∞: never active, never the largest.
     a_cm: Vec<f64>,
     b: Vec<f64>,
     q: usize,
@@ -29,16 +31,18 @@ pub(super) struct Residuals {
 
 impl Residuals {
     pub(super) fn new(rows: &[(&DVector<f64>, f64)], q: usize, active_tol: f64) -> Self {
-        let m = rows.len();
-        let mut a_cm = vec![0.0; m * q];
-        for (i, (r, _)) in rows.iter().enumerate() {
+        let mp = rows.len().div_ceil(BLOCK).max(1) * BLOCK;
+        let mut a_cm = vec![0.0; mp * q];
+        let mut b = vec![f64::INFINITY; mp];
+        for (i, (r, rhs)) in rows.iter().enumerate() {
             for k in 0..q {
-                a_cm[k * m + i] = r[k];
+                a_cm[k * mp + i] = r[k];
             }
+            b[i] = *rhs;
         }
         Self {
             a_cm,
-            b: rows.iter().map(|&(_, rhs)| rhs).collect(),
+            b,
             q,
             active_tol,
         }
@@ -53,31 +57,16 @@ impl Residuals {
 
     #[inline(always)]
     fn scan_portable(&self, y: &[f64]) -> (Vec<usize>, f64) {
-        let m = self.b.len();
+        let mp = self.b.len();
         let y = &y[..self.q];
         let mut active = Vec::with_capacity(2 * self.q);
         let tol = self.active_tol;
         // the largest residual lane by lane: one serial chain of maxima through all m rows
         // would cost more than the products themselves
         let mut lanes = [f64::NEG_INFINITY; BLOCK];
-        let mut residual = |first: usize, res: &[f64], active: &mut Vec<usize>| {
-            // most blocks hold no active row: one vectorised test passes them over
-            let any_active = res.iter().fold(false, |any, &r| any | (r >= -tol));
-            for (w, &r) in lanes.iter_mut().zip(res) {
-                *w = if r > *w { r } else { *w };
-            }
-            if any_active {
-                active.extend(
-                    (0..res.len())
-                        .filter(|&k| res[k] >= -tol)
-                        .map(|k| first + k),
-                );
-            }
-        };
-        let full = m - m % BLOCK;
-        for first in (0..full).step_by(BLOCK) {
+        for first in (0..mp).step_by(BLOCK) {
             let mut acc = [0.0; BLOCK];
-            for (a_k, &yk) in self.a_cm.chunks_exact(m).zip(y) {
+            for (a_k, &yk) in self.a_cm.chunks_exact(mp).zip(y) {
                 let a_k: &[f64; BLOCK] = a_k[first..first + BLOCK].try_into().expect("a block");
                 for (s, &aik) in acc.iter_mut().zip(a_k) {
                     *s += aik * yk;
@@ -87,19 +76,15 @@ impl Residuals {
             for (s, &bi) in acc.iter_mut().zip(b) {
                 *s -= bi;
             }
-            residual(first, &acc, &mut active);
-        }
-        let mut rest = [0.0; BLOCK];
-        let rest = &mut rest[..m - full];
-        for (a_k, &yk) in self.a_cm.chunks_exact(m).zip(y) {
-            for (s, &aik) in rest.iter_mut().zip(&a_k[full..]) {
-                *s += aik * yk;
+            // most blocks hold no active row: one vectorised test passes them over
+            let any_active = acc.iter().fold(false, |any, &r| any | (r >= -tol));
+            for (w, &r) in lanes.iter_mut().zip(&acc) {
+                *w = if r > *w { r } else { *w };
+            }
+            if any_active {
+                active.extend((0..BLOCK).filter(|&l| acc[l] >= -tol).map(|l| first + l));
             }
         }
-        for (s, &bi) in rest.iter_mut().zip(&self.b[full..]) {
-            *s -= bi;
-        }
-        residual(full, rest, &mut active);
         // the maximum does not depend on the order it is taken in
         let worst = lanes.iter().fold(f64::NEG_INFINITY, |w, &l| w.max(l));
         (active, worst)
