@@ -603,15 +603,35 @@ fn plane_normal(pts: &[f64], d: usize, vs: &[u32], out: &mut [f64]) -> Result<()
         out.iter_mut().zip(c).for_each(|(o, x)| *o = x / nr);
         return Ok(());
     }
+    // the buffers sized to the dimension: two of MAX_DIM² zeroed per facet were a third of
+    // a 6-D hull, and known bounds let the loops unroll (the operations are the same)
+    match d {
+        5 => householder_normal::<5>(pts, d, vs, out),
+        6 => householder_normal::<6>(pts, d, vs, out),
+        7 => householder_normal::<7>(pts, d, vs, out),
+        8 => householder_normal::<8>(pts, d, vs, out),
+        _ => householder_normal::<MAX_DIM>(pts, d, vs, out),
+    }
+}
+
+/// The unit normal through the d ≤ M points `vs` by Householder QR, in buffers of M.
+#[allow(clippy::needless_range_loop)] // Householder QR reads clearest with explicit indices
+fn householder_normal<const M: usize>(
+    pts: &[f64],
+    d: usize,
+    vs: &[u32],
+    out: &mut [f64],
+) -> Result<()> {
+    let p = |v: u32, j: usize| pts[v as usize * d + j];
     // a[r][c]: row r (coordinate), column c (edge)
     let m = d - 1;
-    let mut a = [[0.0f64; MAX_DIM]; MAX_DIM];
+    let mut a = [[0.0f64; M]; M];
     for c in 0..m {
         for r in 0..d {
             a[r][c] = p(vs[c + 1], r) - p(vs[0], r);
         }
     }
-    let mut refl = [[0.0f64; MAX_DIM]; MAX_DIM];
+    let mut refl = [[0.0f64; M]; M];
     for c in 0..m {
         let norm: f64 = (c..d).map(|r| a[r][c] * a[r][c]).sum::<f64>().sqrt();
         if norm == 0.0 || !norm.is_finite() {
@@ -636,7 +656,7 @@ fn plane_normal(pts: &[f64], d: usize, vs: &[u32], out: &mut [f64]) -> Result<()
         }
     }
     // Q e_{d-1} = H_0 H_1 … H_{m-1} e_{d-1}
-    let mut q = [0.0f64; MAX_DIM];
+    let mut q = [0.0f64; M];
     q[d - 1] = 1.0;
     for c in (0..m).rev() {
         let v = &refl[c];

@@ -398,6 +398,7 @@ pub(super) fn dual_vertices(
     let residuals = Residuals::new(&urows, q, ACTIVE_TOL);
     let mut verts_red: Vec<DVector<f64>> = Vec::with_capacity(merged.offsets.len());
     let mut active_of: Vec<Vec<usize>> = Vec::with_capacity(merged.offsets.len());
+    let mut member_rows: Vec<usize> = Vec::new();
     for (nu, (&beta, members)) in merged
         .normals
         .iter()
@@ -406,11 +407,13 @@ pub(super) fn dual_vertices(
         let mut y = c + DVector::from_column_slice(nu) / beta;
         // refine on the rows the dual hull puts through this vertex, then on the rows that are
         // active at the refined point (if that system is consistent)
-        let members: Vec<usize> = members.iter().map(|&m| m as usize).collect();
-        refine(&urows, &members, q, &mut y);
+        member_rows.clear();
+        member_rows.extend(members.iter().map(|&m| m as usize));
+        let members = &member_rows;
+        refine(&urows, members, q, &mut y);
         // one pass over the rows: residuals give both the active set and the worst violation
         let (mut active, mut worst) = residuals.scan(y.as_slice());
-        if active != members && refine(&urows, &active, q, &mut y) {
+        if active != *members && refine(&urows, &active, q, &mut y) {
             (active, worst) = residuals.scan(y.as_slice());
         }
         if worst > ACTIVE_TOL {
@@ -446,7 +449,10 @@ pub(super) fn dual_vertices(
             "distinct vertices closer than the merge tolerance: a cluster of vertices".into(),
         ));
     }
-    let verts_red: Vec<DVector<f64>> = keep.iter().map(|&i| verts_red[i].clone()).collect();
+    let verts_red: Vec<DVector<f64>> = keep
+        .iter()
+        .map(|&i| std::mem::replace(&mut verts_red[i], DVector::zeros(0)))
+        .collect();
     let active_of: Vec<Vec<usize>> = keep
         .iter()
         .map(|&i| std::mem::take(&mut active_of[i]))
