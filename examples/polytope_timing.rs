@@ -1,10 +1,11 @@
 //! Times one polytope operation on an input file, for `tools/compare_polytope.py`.
 //!
-//! Usage: `polytope_timing INPUT.json [--reps R]` with INPUT one of
+//! Usage: `polytope_timing INPUT.json [--reps R] [--dump PATH]` with INPUT one of
 //! `{"case", "op": "hull", "dim", "points"}`, `{"case", "op": "vertex_enum", "dim", "h": {"a", "b"}}`,
 //! `{"case", "op": "minkowski", "dim", "p", "q"}`, `{"case", "op": "pontryagin", "dim", "h", "box"}`.
 //! Prints one JSON line: `{"case", "median_s", "min_s", "n_vertices", "n_facets"}`. Each repetition
 //! starts from the raw input (no cached conversion) and ends with the minimal H and V computed.
+//! `--dump PATH` writes the last answer's vertices and rows as f64 bit patterns, to compare builds.
 
 use nalgebra::{DMatrix, DVector};
 use serde::Deserialize;
@@ -39,7 +40,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let path = args
         .get(1)
-        .expect("usage: polytope_timing INPUT.json [--reps R]");
+        .expect("usage: polytope_timing INPUT.json [--reps R] [--dump PATH]");
     let reps: usize = args
         .iter()
         .position(|a| a == "--reps")
@@ -84,6 +85,20 @@ fn main() {
     times.sort_by(f64::total_cmp);
     let c = last.expect("one run");
     let c = c.canonical().expect("converted");
+    // `--dump PATH`: the answer's numbers, bit for bit, to compare two builds
+    if let Some(dump) = args
+        .iter()
+        .position(|a| a == "--dump")
+        .and_then(|i| args.get(i + 1))
+    {
+        let bits = |m: &nalgebra::DMatrix<f64>| m.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let text = serde_json::json!({
+            "vertices": bits(&c.vertices),
+            "a": bits(&c.h.a),
+            "b": c.h.b.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+        });
+        std::fs::write(dump, text.to_string()).expect("a writable dump file");
+    }
     println!(
         "{}",
         serde_json::json!({
