@@ -16,15 +16,40 @@
 use super::quickhull::SimplicialHull;
 use super::tolerance::RANK_TOL;
 
-/// Facets and vertices of a full-dimensional hull, in the hull's own coordinates.
+/// The facets of a full-dimensional hull, in the hull's own coordinates. (Stored flat, not a
+/// vector per facet: a hull of thousands of simplicial facets made two allocations each.)
 #[derive(Debug, Clone)]
 pub struct MergedFacets {
-    /// Unit outward normals, one per facet.
-    pub normals: Vec<Vec<f64>>,
-    /// Offsets: facet i is normals[i] · x ≤ offsets[i].
+    /// The dimension d.
+    pub dim: usize,
+    /// Unit outward normals, d per facet: facet g's is `normals[g·d .. (g + 1)·d]`.
+    pub normals: Vec<f64>,
+    /// Offsets: facet g is normal(g) · x ≤ offsets[g].
     pub offsets: Vec<f64>,
-    /// Point indices lying on each facet (vertices of its simplices), sorted.
-    pub members: Vec<Vec<u32>>,
+    /// Point indices lying on each facet (vertices of its simplices), sorted: facet g's are
+    /// `members[starts[g] .. starts[g + 1]]`.
+    pub members: Vec<u32>,
+    /// Where each facet's members start, and their end (one more entry than facets).
+    pub starts: Vec<usize>,
+}
+
+impl MergedFacets {
+    /// Number of facets.
+    pub fn len(&self) -> usize {
+        self.offsets.len()
+    }
+    /// True when there are no facets.
+    pub fn is_empty(&self) -> bool {
+        self.offsets.is_empty()
+    }
+    /// Unit normal of facet g.
+    pub fn normal(&self, g: usize) -> &[f64] {
+        &self.normals[g * self.dim..(g + 1) * self.dim]
+    }
+    /// Sorted point indices on facet g.
+    pub fn members(&self, g: usize) -> &[u32] {
+        &self.members[self.starts[g]..self.starts[g + 1]]
+    }
 }
 
 fn find(parent: &mut [u32], mut x: u32) -> u32 {
@@ -67,28 +92,52 @@ pub fn merge(hull: &SimplicialHull, pts: &[f64], tol: f64) -> MergedFacets {
     }
     // groups in order of their smallest simplex: deterministic
     let mut group_of = vec![u32::MAX; nf];
-    let mut normals: Vec<Vec<f64>> = Vec::new();
-    let mut members: Vec<Vec<u32>> = Vec::new();
+    let mut ng = 0usize;
     for f in 0..nf {
         let r = find(&mut parent, f as u32) as usize;
         if group_of[r] == u32::MAX {
-            group_of[r] = normals.len() as u32;
-            normals.push(vec![0.0; d]);
-            members.push(Vec::new());
+            group_of[r] = ng as u32;
+            ng += 1;
         }
-        let gi = group_of[r] as usize;
-        group_of[f] = gi as u32;
-        for (s, &x) in normals[gi].iter_mut().zip(hull.normal(f)) {
+        group_of[f] = group_of[r];
+    }
+    // each group's simplices' normals summed, and their vertices (with repeats) side by side
+    let mut normals = vec![0.0; ng * d];
+    let mut starts = vec![0usize; ng + 1];
+    for f in 0..nf {
+        starts[group_of[f] as usize + 1] += d;
+    }
+    for g in 0..ng {
+        starts[g + 1] += starts[g];
+    }
+    let mut members = vec![0u32; starts[ng]];
+    let mut fill = starts.clone();
+    for f in 0..nf {
+        let gi = group_of[f] as usize;
+        for (s, &x) in normals[gi * d..(gi + 1) * d].iter_mut().zip(hull.normal(f)) {
             *s += x;
         }
-        members[gi].extend_from_slice(hull.facet_verts(f));
+        members[fill[gi]..fill[gi] + d].copy_from_slice(hull.facet_verts(f));
+        fill[gi] += d;
     }
-    let mut offsets = Vec::with_capacity(normals.len());
-    for (n, m) in normals.iter_mut().zip(members.iter_mut()) {
+    // sorted and deduplicated in place, each group moved down over the repeats before it
+    let mut kept = 0usize;
+    let mut offsets = Vec::with_capacity(ng);
+    for g in 0..ng {
+        let (lo, hi) = (starts[g], starts[g + 1]);
+        members[lo..hi].sort_unstable();
+        let first = kept;
+        for i in lo..hi {
+            if i == lo || members[i] != members[i - 1] {
+                members[kept] = members[i];
+                kept += 1;
+            }
+        }
+        starts[g] = first;
+        let m = &members[first..kept];
+        let n = &mut normals[g * d..(g + 1) * d];
         let nr = n.iter().map(|x| x * x).sum::<f64>().sqrt();
         n.iter_mut().for_each(|x| *x /= nr);
-        m.sort_unstable();
-        m.dedup();
         if m.len() > d {
             // a merged facet: fit its plane to all its points (smallest singular direction of
             // the centred points), as accurate as the facet is wide, not as its thinnest simplex
@@ -103,10 +152,14 @@ pub fn merge(hull: &SimplicialHull, pts: &[f64], tol: f64) -> MergedFacets {
             .fold(f64::NEG_INFINITY, f64::max);
         offsets.push(off);
     }
+    starts[ng] = kept;
+    members.truncate(kept);
     MergedFacets {
+        dim: d,
         normals,
         offsets,
         members,
+        starts,
     }
 }
 
@@ -115,14 +168,14 @@ pub fn merge(hull: &SimplicialHull, pts: &[f64], tol: f64) -> MergedFacets {
 /// part of [`merge`].)
 pub fn extreme_points(m: &MergedFacets, npts: usize, d: usize) -> Vec<u32> {
     let mut incident: Vec<Vec<u32>> = vec![Vec::new(); npts];
-    for (gi, mem) in m.members.iter().enumerate() {
-        for &p in mem {
+    for gi in 0..m.len() {
+        for &p in m.members(gi) {
             incident[p as usize].push(gi as u32);
         }
     }
     let mut vertices = Vec::new();
     for (p, inc) in incident.iter().enumerate() {
-        if inc.len() >= d && full_rank(inc.iter().map(|&g| m.normals[g as usize].as_slice()), d) {
+        if inc.len() >= d && full_rank(inc.iter().map(|&g| m.normal(g as usize)), d) {
             vertices.push(p as u32);
         }
     }
@@ -151,12 +204,16 @@ fn fit_normal(pts: &[f64], d: usize, idx: &[u32]) -> Option<Vec<f64>> {
 
 /// Do the vectors span R^d? Modified Gram–Schmidt (twice) on stack buffers, stopping as soon
 /// as rank d is reached; a vector counts when its residual exceeds [`RANK_TOL`] times its norm.
-pub fn full_rank<'a>(vectors: impl Iterator<Item = &'a [f64]>, d: usize) -> bool {
+pub fn full_rank<V: AsRef<[f64]>>(vectors: impl Iterator<Item = V>, d: usize) -> bool {
     rank_at_least(vectors, d, d)
 }
 
 /// Do the vectors of R^d span a subspace of dimension at least `k`?
-pub fn rank_at_least<'a>(vectors: impl Iterator<Item = &'a [f64]>, d: usize, k: usize) -> bool {
+pub fn rank_at_least<V: AsRef<[f64]>>(
+    vectors: impl Iterator<Item = V>,
+    d: usize,
+    k: usize,
+) -> bool {
     const M: usize = super::quickhull::MAX_DIM;
     assert!(d <= M, "dimension above {M}");
     if k == 0 {
@@ -165,23 +222,23 @@ pub fn rank_at_least<'a>(vectors: impl Iterator<Item = &'a [f64]>, d: usize, k: 
     // the small dimensions with their loops unrolled (this test runs once per vertex
     // candidate); the same operations in the same order, so the same decisions
     match d {
-        2 => rank_fixed::<2>(vectors, k),
-        3 => rank_fixed::<3>(vectors, k),
-        4 => rank_fixed::<4>(vectors, k),
-        5 => rank_fixed::<5>(vectors, k),
-        6 => rank_fixed::<6>(vectors, k),
-        _ => rank_in::<M>(vectors, d, k),
+        2 => rank_fixed::<V, 2>(vectors, k),
+        3 => rank_fixed::<V, 3>(vectors, k),
+        4 => rank_fixed::<V, 4>(vectors, k),
+        5 => rank_fixed::<V, 5>(vectors, k),
+        6 => rank_fixed::<V, 6>(vectors, k),
+        _ => rank_in::<V, M>(vectors, d, k),
     }
 }
 
-fn rank_fixed<'a, const D: usize>(vectors: impl Iterator<Item = &'a [f64]>, k: usize) -> bool {
-    rank_in::<D>(vectors, D, k)
+fn rank_fixed<V: AsRef<[f64]>, const D: usize>(vectors: impl Iterator<Item = V>, k: usize) -> bool {
+    rank_in::<V, D>(vectors, D, k)
 }
 
 /// Modified Gram–Schmidt, twice, in buffers of `M ≥ d` coordinates.
 #[inline(always)]
-fn rank_in<'a, const M: usize>(
-    vectors: impl Iterator<Item = &'a [f64]>,
+fn rank_in<V: AsRef<[f64]>, const M: usize>(
+    vectors: impl Iterator<Item = V>,
     d: usize,
     k: usize,
 ) -> bool {
@@ -189,7 +246,7 @@ fn rank_in<'a, const M: usize>(
     let mut rank = 0;
     for v in vectors {
         let mut r = [0.0f64; M];
-        r[..d].copy_from_slice(&v[..d]);
+        r[..d].copy_from_slice(&v.as_ref()[..d]);
         let n0 = r[..d].iter().map(|x| x * x).sum::<f64>().sqrt();
         if n0 == 0.0 {
             continue;

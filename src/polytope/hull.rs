@@ -117,11 +117,11 @@ fn hull_with(points: &DMatrix<f64>, check: Check) -> Result<Canonical> {
                 .iter()
                 .map(|&p| p as usize)
                 .filter(|&p| {
-                    let normals_at = incident[p].iter().map(|&i| m.normals[rows[i].0].as_slice());
+                    let normals_at = incident[p].iter().map(|&i| m.normal(rows[i].0));
                     full_rank(normals_at, r)
                 })
                 .collect();
-            let normals: Vec<Vec<f64>> = rows.iter().map(|(g, _)| m.normals[*g].clone()).collect();
+            let normals: Vec<Vec<f64>> = rows.iter().map(|(g, _)| m.normal(*g).to_vec()).collect();
             // offsets over all points of the facet, absorbed ones included (all inside)
             let offsets: Vec<f64> = rows
                 .iter()
@@ -159,7 +159,8 @@ fn facet_rows(m: &MergedFacets, pts: &[f64], r: usize, tol: f64) -> Vec<(usize, 
     let k = pts.len() / r;
     let mut groups_of: Vec<Vec<usize>> = vec![Vec::new(); k];
     // only merged groups (more than r points) can host a sliver or be a split facet's twin
-    for (g, mem) in m.members.iter().enumerate() {
+    for g in 0..m.len() {
+        let mem = m.members(g);
         if mem.len() > r {
             for &p in mem {
                 groups_of[p as usize].push(g);
@@ -167,48 +168,45 @@ fn facet_rows(m: &MergedFacets, pts: &[f64], r: usize, tol: f64) -> Vec<(usize, 
         }
     }
     let on_plane = |big: usize, small: usize| {
-        m.members[small].iter().all(|&p| {
+        m.members(small).iter().all(|&p| {
             let x = &pts[p as usize * r..(p as usize + 1) * r];
-            let d: f64 = m.normals[big]
-                .iter()
-                .zip(x)
-                .map(|(a, b)| a * b)
-                .sum::<f64>()
-                - m.offsets[big];
+            let d: f64 =
+                m.normal(big).iter().zip(x).map(|(a, b)| a * b).sum::<f64>() - m.offsets[big];
             d.abs() <= tol
         })
     };
     // into[g]: the group that takes g's points (g itself when kept, None when dropped)
-    let ng = m.normals.len();
+    let ng = m.len();
     let mut into: Vec<Option<usize>> = vec![None; ng];
     for g in 0..ng {
-        if m.members[g].len() <= r {
-            let host = m.members[g]
+        if m.members(g).len() <= r {
+            let host = m
+                .members(g)
                 .iter()
                 .flat_map(|&p| groups_of[p as usize].iter())
                 .copied()
-                .find(|&big| big != g && m.members[big].len() > r && on_plane(big, g));
+                .find(|&big| big != g && m.members(big).len() > r && on_plane(big, g));
             if let Some(big) = host {
                 into[g] = Some(big);
                 continue;
             }
-            if !spans_hyperplane(pts, r, &m.members[g]) {
+            if !spans_hyperplane(pts, r, &m.members(g)) {
                 continue; // a degenerate simplex in a ridge: its points are on other facets
             }
         }
         // twins from a split facet share points: look among the merged groups through g's points
-        let twin = (m.members[g].len() > r)
+        let twin = (m.members(g).len() > r)
             .then(|| {
-                m.members[g]
+                m.members(g)
                     .iter()
                     .flat_map(|&p| groups_of[p as usize].iter())
                     .copied()
                     .filter(|&o| o < g && into[o] == Some(o))
                     .find(|&o| {
                         (m.offsets[o] - m.offsets[g]).abs() <= tol
-                            && m.normals[o]
+                            && m.normal(o)
                                 .iter()
-                                .zip(&m.normals[g])
+                                .zip(m.normal(g))
                                 .all(|(a, b)| (a - b).abs() <= SAME_NORMAL)
                     })
             })
@@ -220,7 +218,7 @@ fn facet_rows(m: &MergedFacets, pts: &[f64], r: usize, tol: f64) -> Vec<(usize, 
         if let Some(h) = into[g] {
             // a host is a big group, which is always kept as itself or merged into a twin
             let h = into[h].unwrap_or(h);
-            points[h].extend_from_slice(&m.members[g]);
+            points[h].extend_from_slice(&m.members(g));
         }
     }
     (0..ng)

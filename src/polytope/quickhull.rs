@@ -99,6 +99,11 @@ pub enum Check {
     /// tolerance): about 1.5× the cost of a rounded conversion, so only where a lost point
     /// would make a wrong answer downstream (the pre-set of `crate::invariant`).
     AllPoints,
+    /// The dropped orphans only, even when checking every point would be cheap: for a caller
+    /// that checks the hull's answer on its own data (vertex enumeration tests every vertex
+    /// candidate against every row, which finds a lost polar point as a violated row, and then
+    /// takes another path).
+    OrphansOnly,
 }
 
 /// Convex hull of the `k = pts.len() / d` points (row-major) whose affine hull is all of R^d;
@@ -172,7 +177,7 @@ pub fn quickhull(
     // still be outside an old facet, so they are checked again once the queue is empty
     let mut dropped: Vec<u32> = Vec::new();
     let rounds = match check {
-        Check::DroppedOrphans => MAX_RECOVERY_ROUNDS,
+        Check::DroppedOrphans | Check::OrphansOnly => MAX_RECOVERY_ROUNDS,
         Check::AllPoints => MAX_RECOVERY_ROUNDS_ALL,
     };
     for _round in 0..=rounds {
@@ -302,7 +307,7 @@ pub fn quickhull(
         let alive_count = w.alive.iter().filter(|&&a| a).count();
         let candidates: Vec<u32> = if (check == Check::AllPoints
             && k.saturating_mul(alive_count) <= FULL_CHECK_BUDGET)
-            || k.saturating_mul(alive_count) <= CHEAP_FULL_CHECK
+            || (check != Check::OrphansOnly && k.saturating_mul(alive_count) <= CHEAP_FULL_CHECK)
         {
             dropped.clear();
             (0..k as u32).collect()

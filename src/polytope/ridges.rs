@@ -50,20 +50,15 @@ impl RidgeKey {
     }
 }
 
-/// One slot: the name, the facet that first gave it and the slot of that facet's neighbour
-/// across it; `generation` says whether the slot is in use for the current apex.
-#[derive(Clone, Copy)]
-struct Slot {
-    key: RidgeKey,
-    facet: u32,
-    opposite: u32,
-    generation: u32,
-    matched: bool,
-}
-
-/// The ridge table of one apex at a time ([`RidgeTable::start`] begins the next).
+/// The ridge table of one apex at a time ([`RidgeTable::start`] begins the next). A slot's
+/// tag is the generation that filled it, shifted, with the low bit set once it is matched;
+/// the probe reads the tags (4 bytes a slot) and looks at a name only where the tag is
+/// current.
 pub(super) struct RidgeTable {
-    slots: Vec<Slot>,
+    tags: Vec<u32>,
+    keys: Vec<RidgeKey>,
+    /// The facet that first gave the slot's name, and the slot of its neighbour across it.
+    given_by: Vec<(u32, u32)>,
     generation: u32,
     unmatched: usize,
 }
@@ -71,7 +66,9 @@ pub(super) struct RidgeTable {
 impl RidgeTable {
     pub(super) fn new() -> Self {
         Self {
-            slots: Vec::new(),
+            tags: Vec::new(),
+            keys: Vec::new(),
+            given_by: Vec::new(),
             generation: 0,
             unmatched: 0,
         }
@@ -80,16 +77,13 @@ impl RidgeTable {
     /// Empties the table for a cone that gives at most `names` ridge names.
     pub(super) fn start(&mut self, names: usize) {
         let want = (2 * names).next_power_of_two().max(16);
-        self.generation = self.generation.wrapping_add(1);
-        if want > self.slots.len() || self.generation == 0 {
-            let empty = Slot {
-                key: RidgeKey::Packed(0),
-                facet: 0,
-                opposite: 0,
-                generation: 0,
-                matched: false,
-            };
-            self.slots = vec![empty; want.max(self.slots.len())];
+        self.generation += 1;
+        // generations live in the tags' upper 31 bits: restart them before they wrap
+        if want > self.tags.len() || self.generation >= 1 << 30 {
+            let len = want.max(self.tags.len());
+            self.tags = vec![0; len];
+            self.keys = vec![RidgeKey::Packed(0); len];
+            self.given_by = vec![(0, 0); len];
             self.generation = 1;
         }
         self.unmatched = 0;
@@ -98,25 +92,22 @@ impl RidgeTable {
     /// The facet and slot that gave `key` before, now matched with (facet, opposite); or
     /// `None`, when this is its first sighting, which is stored.
     pub(super) fn meet(&mut self, key: RidgeKey, facet: u32, opposite: u32) -> Option<(u32, u32)> {
-        let mask = self.slots.len() - 1;
+        let mask = self.tags.len() - 1;
+        let open = self.generation << 1;
         let mut i = key.hash() as usize & mask;
         loop {
-            let s = &mut self.slots[i];
-            if s.generation != self.generation {
-                *s = Slot {
-                    key,
-                    facet,
-                    opposite,
-                    generation: self.generation,
-                    matched: false,
-                };
+            let tag = self.tags[i];
+            if tag >> 1 != self.generation {
+                self.tags[i] = open;
+                self.keys[i] = key;
+                self.given_by[i] = (facet, opposite);
                 self.unmatched += 1;
                 return None;
             }
-            if !s.matched && s.key == key {
-                s.matched = true;
+            if tag == open && self.keys[i] == key {
+                self.tags[i] = open | 1;
                 self.unmatched -= 1;
-                return Some((s.facet, s.opposite));
+                return Some(self.given_by[i]);
             }
             i = (i + 1) & mask;
         }

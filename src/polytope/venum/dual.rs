@@ -94,7 +94,7 @@ where
 /// over the points sorted by their first coordinate, O(k log k) for well-separated points.
 pub(super) fn first_of_duplicates(points: &[DVector<f64>], tol: f64) -> Vec<usize> {
     let mut order: Vec<usize> = (0..points.len()).collect();
-    order.sort_by(|&a, &b| points[a][0].total_cmp(&points[b][0]).then(a.cmp(&b)));
+    order.sort_unstable_by(|&a, &b| points[a][0].total_cmp(&points[b][0]).then(a.cmp(&b)));
     let mut dup = vec![false; points.len()];
     for (pos, &i) in order.iter().enumerate() {
         for &j in &order[pos + 1..] {
@@ -134,7 +134,7 @@ fn nearest_kept(points: &[DVector<f64>], keep: &[usize], tol: f64) -> Vec<usize>
         .enumerate()
         .map(|(slot, &i)| (points[i][0], slot))
         .collect();
-    by_first.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    by_first.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     let nearest = |cands: &mut dyn Iterator<Item = usize>, p: &DVector<f64>| {
         cands
             .map(|slot| (dist(&points[keep[slot]], p), slot))
@@ -164,18 +164,19 @@ pub(super) fn spans_flat(idx: &[usize], verts: &[DVector<f64>], q: usize) -> boo
     if q == 1 {
         return true;
     }
+    const M: usize = crate::polytope::quickhull::MAX_DIM;
+    assert!(q <= M, "dimension above {M}");
     let base = &verts[idx[0]];
-    let mut diff = vec![0.0; q];
-    let mut diffs: Vec<f64> = Vec::with_capacity((idx.len() - 1) * q);
-    for &i in &idx[1..] {
+    // the differences made as the rank test asks for them: it stops at rank q − 1, mostly
+    // after q − 1 of the row's vertices
+    let diffs = idx[1..].iter().filter_map(|&i| {
+        let mut diff = [0.0; M];
         for j in 0..q {
             diff[j] = verts[i][j] - base[j];
         }
-        if diff.iter().map(|x| x * x).sum::<f64>().sqrt() > VERTEX_MERGE_TOL {
-            diffs.extend_from_slice(&diff);
-        }
-    }
-    rank_at_least(diffs.chunks_exact(q), q, q - 1)
+        (diff[..q].iter().map(|x| x * x).sum::<f64>().sqrt() > VERTEX_MERGE_TOL).then_some(diff)
+    });
+    rank_at_least(diffs, q, q - 1)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -191,17 +192,16 @@ pub(super) fn dual_hull(
 ) -> Result<Canonical> {
     // dual points, with duplicate rows removed (keep the first of each)
     let mut order: Vec<usize> = (0..rows.len()).collect();
-    let key = |k: usize| {
-        let (_, r, rhs) = &rows[k];
-        let mut v: Vec<f64> = r.iter().copied().collect();
-        v.push(*rhs);
-        v
-    };
-    let keys: Vec<Vec<f64>> = (0..rows.len()).map(key).collect();
-    order.sort_by(|&i, &j| {
+    // row k's key (its coefficients, then its rhs) is `flat[k·(q + 1) ..][.. q + 1]`
+    let flat: Vec<f64> = rows
+        .iter()
+        .flat_map(|(_, r, rhs)| r.iter().copied().chain(std::iter::once(*rhs)))
+        .collect();
+    let keys: Vec<&[f64]> = flat.chunks_exact(q + 1).collect();
+    order.sort_unstable_by(|&i, &j| {
         keys[i]
             .iter()
-            .zip(&keys[j])
+            .zip(keys[j])
             .map(|(a, b)| a.total_cmp(b))
             .find(|o| o.is_ne())
             .unwrap_or(std::cmp::Ordering::Equal)
@@ -213,7 +213,7 @@ pub(super) fn dual_hull(
         if let Some(&last) = uniq.last() {
             if keys[k]
                 .iter()
-                .zip(&keys[last])
+                .zip(keys[last])
                 .all(|(a, b)| (a - b).abs() <= DUP_TOL * scale_b)
             {
                 continue;
@@ -347,14 +347,24 @@ fn facets_from_incidence(
     active_of: &[Vec<usize>],
     q: usize,
 ) -> Result<(Vec<usize>, Vec<DVector<f64>>)> {
-    let mut on_row: Vec<Vec<usize>> = vec![Vec::new(); urows.len()];
+    // the vertices on each row, all rows in one array (row r's are `on[start[r]..start[r + 1]]`)
+    let mut start = vec![0usize; urows.len() + 1];
+    for &r in active_of.iter().flatten() {
+        start[r + 1] += 1;
+    }
+    for r in 0..urows.len() {
+        start[r + 1] += start[r];
+    }
+    let mut on = vec![0usize; start[urows.len()]];
+    let mut fill = start.clone();
     for (vi, act) in active_of.iter().enumerate() {
         for &r in act {
-            on_row[r].push(vi);
+            on[fill[r]] = vi;
+            fill[r] += 1;
         }
     }
     let irredundant: Vec<usize> = (0..urows.len())
-        .filter(|&r| spans_flat(&on_row[r], &verts_red, q))
+        .filter(|&r| spans_flat(&on[start[r]..start[r + 1]], &verts_red, q))
         .map(|r| uniq[r])
         .collect();
     if irredundant.len() < q + 1 || verts_red.len() < q + 1 {
@@ -384,7 +394,7 @@ pub(super) fn dual_vertices(
     let (_, merged) = if q == 1 {
         one_d_dual(wflat)
     } else {
-        full_hull(wflat, q, &dframe.simplex, dtol, Check::DroppedOrphans)?
+        full_hull(wflat, q, &dframe.simplex, dtol, Check::OrphansOnly)?
     };
     if merged.offsets.iter().any(|&beta| beta <= dtol) {
         return Err(unbounded_or_degenerate(rows, q)?);
@@ -399,11 +409,8 @@ pub(super) fn dual_vertices(
     let mut verts_red: Vec<DVector<f64>> = Vec::with_capacity(merged.offsets.len());
     let mut active_of: Vec<Vec<usize>> = Vec::with_capacity(merged.offsets.len());
     let mut member_rows: Vec<usize> = Vec::new();
-    for (nu, (&beta, members)) in merged
-        .normals
-        .iter()
-        .zip(merged.offsets.iter().zip(&merged.members))
-    {
+    for (g, &beta) in merged.offsets.iter().enumerate() {
+        let (nu, members) = (merged.normal(g), merged.members(g));
         let mut y = c + DVector::from_column_slice(nu) / beta;
         // refine on the rows the dual hull puts through this vertex, then on the rows that are
         // active at the refined point (if that system is consistent)
@@ -476,9 +483,28 @@ pub(super) fn finish(
     let offsets: Vec<f64> = irredundant.iter().map(|&k| rows[k].2 * scale).collect();
     let (a, b) = lift_rows(frame, &normals, &offsets);
     let (ae, be) = Canonical::equalities_of(frame);
+    // origin + basis·(y·scale) for each vertex, written in place: the products summed over
+    // the basis columns in order (as nalgebra's matrix–vector product does), so the same bits
+    // without three vectors per vertex
     let mut vertices = DMatrix::zeros(n, verts_red.len());
+    let r = frame.basis.ncols();
+    let mut ys = vec![0.0; r];
     for (j, y) in verts_red.iter().enumerate() {
-        vertices.set_column(j, &(&frame.origin + &frame.basis * (y * scale)));
+        for (t, &yt) in ys.iter_mut().zip(y.iter()) {
+            *t = yt * scale;
+        }
+        let mut col = vertices.column_mut(j);
+        for i in 0..n {
+            let mut acc = if r > 0 {
+                ys[0] * frame.basis[(i, 0)]
+            } else {
+                0.0
+            };
+            for (t, &yt) in ys.iter().enumerate().skip(1) {
+                acc += yt * frame.basis[(i, t)];
+            }
+            col[i] = frame.origin[i] + acc;
+        }
     }
     let origin = vertices.column(0).into_owned();
     Canonical {
@@ -518,9 +544,11 @@ pub(super) fn one_d_dual(
         interior: vec![],
     };
     let merged = crate::polytope::facets::MergedFacets {
-        normals: vec![vec![1.0], vec![-1.0]],
+        dim: 1,
+        normals: vec![1.0, -1.0],
         offsets: vec![w[hi], -w[lo]],
-        members: vec![vec![hi as u32], vec![lo as u32]],
+        members: vec![hi as u32, lo as u32],
+        starts: vec![0, 1, 2],
     };
     (hull, merged)
 }
