@@ -104,16 +104,16 @@ pub fn merge(hull: &SimplicialHull, pts: &[f64], tol: f64) -> MergedFacets {
     // each group's simplices' normals summed, and their vertices (with repeats) side by side
     let mut normals = vec![0.0; ng * d];
     let mut starts = vec![0usize; ng + 1];
-    for f in 0..nf {
-        starts[group_of[f] as usize + 1] += d;
+    for &gi in &group_of {
+        starts[gi as usize + 1] += d;
     }
     for g in 0..ng {
         starts[g + 1] += starts[g];
     }
     let mut members = vec![0u32; starts[ng]];
     let mut fill = starts.clone();
-    for f in 0..nf {
-        let gi = group_of[f] as usize;
+    for (f, &gi) in group_of.iter().enumerate() {
+        let gi = gi as usize;
         for (s, &x) in normals[gi * d..(gi + 1) * d].iter_mut().zip(hull.normal(f)) {
             *s += x;
         }

@@ -190,7 +190,7 @@ fn facet_rows(m: &MergedFacets, pts: &[f64], r: usize, tol: f64) -> Vec<(usize, 
                 into[g] = Some(big);
                 continue;
             }
-            if !spans_hyperplane(pts, r, &m.members(g)) {
+            if !spans_hyperplane(pts, r, m.members(g)) {
                 continue; // a degenerate simplex in a ridge: its points are on other facets
             }
         }
@@ -218,7 +218,7 @@ fn facet_rows(m: &MergedFacets, pts: &[f64], r: usize, tol: f64) -> Vec<(usize, 
         if let Some(h) = into[g] {
             // a host is a big group, which is always kept as itself or merged into a twin
             let h = into[h].unwrap_or(h);
-            points[h].extend_from_slice(&m.members(g));
+            points[h].extend_from_slice(m.members(g));
         }
     }
     (0..ng)

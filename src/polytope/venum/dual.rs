@@ -406,47 +406,18 @@ pub(super) fn dual_vertices(
     // redundant rows). Each vertex is refined by least squares on all its active rows.
     let urows: Vec<(&DVector<f64>, f64)> = uniq.iter().map(|&k| (&rows[k].1, rows[k].2)).collect();
     let residuals = Residuals::new(&urows, q, ACTIVE_TOL);
-    let mut verts_red: Vec<DVector<f64>> = Vec::with_capacity(merged.offsets.len());
-    let mut active_of: Vec<Vec<usize>> = Vec::with_capacity(merged.offsets.len());
-    let mut member_rows: Vec<usize> = Vec::new();
-    for (g, &beta) in merged.offsets.iter().enumerate() {
-        let (nu, members) = (merged.normal(g), merged.members(g));
-        let mut y = c + DVector::from_column_slice(nu) / beta;
-        // refine on the rows the dual hull puts through this vertex, then on the rows that are
-        // active at the refined point (if that system is consistent)
-        member_rows.clear();
-        member_rows.extend(members.iter().map(|&m| m as usize));
-        let members = &member_rows;
-        refine(&urows, members, q, &mut y);
-        // one pass over the rows: residuals give both the active set and the worst violation
-        let (mut active, mut worst) = residuals.scan(y.as_slice());
-        if active != *members && refine(&urows, &active, q, &mut y) {
-            (active, worst) = residuals.scan(y.as_slice());
+    let nc = merged.len();
+    let mut verts_red: Vec<DVector<f64>> = Vec::with_capacity(nc);
+    let mut active_of: Vec<Vec<usize>> = Vec::with_capacity(nc);
+    let mut buf = Vec::new();
+    for g in 0..nc {
+        let (nu, beta, members) = (merged.normal(g), merged.offsets[g], merged.members(g));
+        if let Some((y, active)) =
+            judge_candidate(&urows, &residuals, c, nu, beta, members, &mut buf)?
+        {
+            verts_red.push(y);
+            active_of.push(active);
         }
-        if worst > ACTIVE_TOL {
-            return Err(PolytopeError::Numerical(format!(
-                "vertex enumeration produced a point violating a row by {worst:.1e} (relative)"
-            )));
-        }
-        if !full_rank(active.iter().map(|&i| urows[i].0.as_slice()), q) {
-            continue; // not a vertex: a point inside a face
-        }
-        if active.len() > q {
-            // rows that only nearly meet are a cluster of exact vertices, which a polar facet
-            // cannot resolve: the walk on the rows does
-            let spread = active
-                .iter()
-                .map(|&i| (urows[i].0.dot(&y) - urows[i].1).abs())
-                .fold(0.0_f64, f64::max);
-            if spread > DIST_TOL {
-                return Err(PolytopeError::Numerical(format!(
-                    "{} rows meet only within {spread:.1e} (relative): a cluster of vertices",
-                    active.len()
-                )));
-            }
-        }
-        verts_red.push(y);
-        active_of.push(active);
     }
     // a dual facet split in two by rounding yields two copies of one vertex: keep the first;
     // copies further apart than the distance tolerance are distinct vertices of a cluster
@@ -465,6 +436,56 @@ pub(super) fn dual_vertices(
         .map(|&i| std::mem::take(&mut active_of[i]))
         .collect();
     facets_from_incidence(&urows, uniq, verts_red, &active_of, q)
+}
+
+/// The vertex of the polar facet (ν, β) with the dual points `members` on it: refined on the
+/// rows the dual hull puts through it, then on the rows active at the refined point (if that
+/// system is consistent), and judged by the definitions. `Some((y, active rows))` for a vertex,
+/// `None` for a point inside a face, an error when rounding defeated the polar hull. `buf` is
+/// scratch for the member rows.
+fn judge_candidate(
+    urows: &[(&DVector<f64>, f64)],
+    residuals: &Residuals,
+    c: &DVector<f64>,
+    nu: &[f64],
+    beta: f64,
+    members: &[u32],
+    buf: &mut Vec<usize>,
+) -> Result<Option<(DVector<f64>, Vec<usize>)>> {
+    let q = c.len();
+    let mut y = c + DVector::from_column_slice(nu) / beta;
+    buf.clear();
+    buf.extend(members.iter().map(|&m| m as usize));
+    let members = &*buf;
+    refine(urows, members, q, &mut y);
+    // one pass over the rows: residuals give both the active set and the worst violation
+    let (mut active, mut worst) = residuals.scan(y.as_slice());
+    if active != *members && refine(urows, &active, q, &mut y) {
+        (active, worst) = residuals.scan(y.as_slice());
+    }
+    if worst > ACTIVE_TOL {
+        return Err(PolytopeError::Numerical(format!(
+            "vertex enumeration produced a point violating a row by {worst:.1e} (relative)"
+        )));
+    }
+    if !full_rank(active.iter().map(|&i| urows[i].0.as_slice()), q) {
+        return Ok(None); // not a vertex: a point inside a face
+    }
+    if active.len() > q {
+        // rows that only nearly meet are a cluster of exact vertices, which a polar facet
+        // cannot resolve: the walk on the rows does
+        let spread = active
+            .iter()
+            .map(|&i| (urows[i].0.dot(&y) - urows[i].1).abs())
+            .fold(0.0_f64, f64::max);
+        if spread > DIST_TOL {
+            return Err(PolytopeError::Numerical(format!(
+                "{} rows meet only within {spread:.1e} (relative): a cluster of vertices",
+                active.len()
+            )));
+        }
+    }
+    Ok(Some((y, active)))
 }
 
 pub(super) fn finish(
