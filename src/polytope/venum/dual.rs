@@ -23,6 +23,13 @@ pub(super) const VERTEX_MERGE_TOL: f64 = 1e-9;
 /// set, max |bᵢ| = 1).
 pub(super) const ACTIVE_TOL: f64 = 1e-10;
 
+/// What [`refine`] did: whether it moved y, and for a square system of 2–6 rows the
+/// determinant of their matrix (its LU's, which the solve made anyway).
+pub(super) struct Refined {
+    pub(super) accepted: bool,
+    pub(super) det: Option<f64>,
+}
+
 /// Least-squares solution of the rows `idx` taken as equalities, accepted when it moves y by
 /// little and satisfies those rows to rounding (so inconsistent systems leave y unchanged).
 pub(super) fn refine(
@@ -30,9 +37,12 @@ pub(super) fn refine(
     idx: &[usize],
     q: usize,
     y: &mut DVector<f64>,
-) -> bool {
+) -> Refined {
     if idx.len() < q {
-        return false;
+        return Refined {
+            accepted: false,
+            det: None,
+        };
     }
     // a simple vertex of a small dimension: the same LU on the stack (nalgebra's algorithm
     // is generic in the dimension, so the answer is the heap version's, bit for bit)
@@ -54,12 +64,16 @@ pub(super) fn refine(
     } else {
         a.clone().svd(true, true).solve(&b, 1e-14).map_err(|_| ())
     };
-    match sol {
+    let accepted = match sol {
         Ok(sol) if accept((&sol - &*y).amax(), (&a * &sol - &b).amax()) => {
             *y = sol;
             true
         }
         _ => false,
+    };
+    Refined {
+        accepted,
+        det: None,
     }
 }
 
@@ -69,26 +83,39 @@ fn accept(moved: f64, residual: f64) -> bool {
 }
 
 /// [`refine`] of exactly `Q` rows, with the matrices on the stack.
-fn refine_square<Q>(rows: &[(&DVector<f64>, f64)], idx: &[usize], y: &mut DVector<f64>) -> bool
+fn refine_square<Q>(rows: &[(&DVector<f64>, f64)], idx: &[usize], y: &mut DVector<f64>) -> Refined
 where
     Q: DimName + DimMin<Q, Output = Q>,
     DefaultAllocator: Allocator<Q, Q> + Allocator<Q>,
 {
     let a = OMatrix::<f64, Q, Q>::from_fn(|i, j| rows[idx[i]].0[j]);
     let b = OVector::<f64, Q>::from_fn(|i, _| rows[idx[i]].1);
-    let Some(sol) = a.clone().lu().solve(&b) else {
-        return false;
+    let lu = a.clone().lu();
+    let det = Some(lu.determinant());
+    let Some(sol) = lu.solve(&b) else {
+        return Refined {
+            accepted: false,
+            det,
+        };
     };
     let moved = sol
         .iter()
         .zip(y.iter())
         .fold(0.0_f64, |m, (s, x)| m.max((s - x).abs()));
-    if accept(moved, (&a * &sol - &b).amax()) {
+    let accepted = accept(moved, (&a * &sol - &b).amax());
+    if accepted {
         y.copy_from_slice(sol.as_slice());
-        return true;
     }
-    false
+    Refined { accepted, det }
 }
+
+/// A square system of q unit rows whose determinant is at least this in magnitude has full
+/// rank by [`full_rank`]'s own test, which then need not run. The smallest singular value of
+/// such a matrix A is at least |det A| / ‖A‖_F^(q−1) ≥ |det A| / q^((q−1)/2), above 1.1e-8
+/// for q ≤ 6; every Gram–Schmidt residual (the distance of a row to the span of the others) is
+/// at least that, a hundred times `RANK_TOL` (1e-10). The LU's determinant is that of A up to
+/// its backward error (about 1e-15 here), and the residuals' rounding is as small.
+const FULL_RANK_BY_DET: f64 = 1e-6;
 
 /// Indices of the points that have no earlier point within `tol` (∞-norm), in order: a sweep
 /// over the points sorted by their first coordinate, O(k log k) for well-separated points.
@@ -457,18 +484,23 @@ fn judge_candidate(
     buf.clear();
     buf.extend(members.iter().map(|&m| m as usize));
     let members = &*buf;
-    refine(urows, members, q, &mut y);
+    let first = refine(urows, members, q, &mut y);
     // one pass over the rows: residuals give both the active set and the worst violation
     let (mut active, mut worst) = residuals.scan(y.as_slice());
-    if active != *members && refine(urows, &active, q, &mut y) {
+    // the member rows' determinant speaks for the active rows when they are the same rows
+    let mut det = first.det.filter(|_| active == *members);
+    if active != *members && refine(urows, &active, q, &mut y).accepted {
         (active, worst) = residuals.scan(y.as_slice());
+        det = None;
     }
     if worst > ACTIVE_TOL {
         return Err(PolytopeError::Numerical(format!(
             "vertex enumeration produced a point violating a row by {worst:.1e} (relative)"
         )));
     }
-    if !full_rank(active.iter().map(|&i| urows[i].0.as_slice()), q) {
+    let independent = det.is_some_and(|d| d.abs() >= FULL_RANK_BY_DET)
+        || full_rank(active.iter().map(|&i| urows[i].0.as_slice()), q);
+    if !independent {
         return Ok(None); // not a vertex: a point inside a face
     }
     if active.len() > q {
@@ -577,6 +609,51 @@ pub(super) fn one_d_dual(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_determinant_above_the_bound_means_full_rank_by_gram_schmidt() {
+        // unit rows in 2–6-D, the last a tilt of the first by angles from 1 down to 1e-13, so
+        // that the determinants sweep through the bound; whenever the LU's determinant is at
+        // least FULL_RANK_BY_DET, the rank test must say full rank (and below 1e-10 it does
+        // not, so the sweep reaches the test's own threshold)
+        let mut seed = 0x853c_49e6_748f_ea9b_u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let (mut above, mut rejected) = (0, 0);
+        for q in 2..=6 {
+            for trial in 0..40 {
+                let tilt = 10f64.powf(-(trial as f64) / 3.0);
+                let mut rows: Vec<DVector<f64>> = (0..q)
+                    .map(|_| DVector::from_fn(q, |_, _| next()).normalize())
+                    .collect();
+                let wobble = DVector::from_fn(q, |_, _| next());
+                rows[q - 1] = (&rows[0] + wobble * tilt).normalize();
+                let with_rhs: Vec<(&DVector<f64>, f64)> = rows.iter().map(|r| (r, 1.0)).collect();
+                let idx: Vec<usize> = (0..q).collect();
+                let mut y = DVector::zeros(q);
+                let det = refine(&with_rhs, &idx, q, &mut y)
+                    .det
+                    .expect("a square system");
+                let full = full_rank(rows.iter().map(|r| r.as_slice()), q);
+                if det.abs() >= FULL_RANK_BY_DET {
+                    above += 1;
+                    assert!(
+                        full,
+                        "q {q}, tilt {tilt:.1e}: det {det:.2e} but not full rank"
+                    );
+                }
+                rejected += usize::from(!full);
+            }
+        }
+        assert!(
+            above > 50 && rejected > 10,
+            "{above} above the bound, {rejected} rank-deficient"
+        );
+    }
 
     #[test]
     fn nearest_kept_matches_a_full_scan() {
