@@ -163,10 +163,11 @@ pub fn merge(hull: &SimplicialHull, pts: &[f64], tol: f64) -> MergedFacets {
     }
 }
 
-/// The extreme points among the `npts` points of a merged hull of dimension d, sorted: those
+/// The extreme points among the `npts` points of a merged hull, sorted: those
 /// whose facets' normals span R^d. (Vertex enumeration needs only the facets, so this is not
 /// part of [`merge`].)
-pub fn extreme_points(m: &MergedFacets, npts: usize, d: usize) -> Vec<u32> {
+pub fn extreme_points(m: &MergedFacets, npts: usize) -> Vec<u32> {
+    let d = m.dim;
     let mut incident: Vec<Vec<u32>> = vec![Vec::new(); npts];
     for gi in 0..m.len() {
         for &p in m.members(gi) {
@@ -222,17 +223,13 @@ pub fn rank_at_least<V: AsRef<[f64]>>(
     // the small dimensions with their loops unrolled (this test runs once per vertex
     // candidate); the same operations in the same order, so the same decisions
     match d {
-        2 => rank_fixed::<V, 2>(vectors, k),
-        3 => rank_fixed::<V, 3>(vectors, k),
-        4 => rank_fixed::<V, 4>(vectors, k),
-        5 => rank_fixed::<V, 5>(vectors, k),
-        6 => rank_fixed::<V, 6>(vectors, k),
+        2 => rank_in::<V, 2>(vectors, 2, k),
+        3 => rank_in::<V, 3>(vectors, 3, k),
+        4 => rank_in::<V, 4>(vectors, 4, k),
+        5 => rank_in::<V, 5>(vectors, 5, k),
+        6 => rank_in::<V, 6>(vectors, 6, k),
         _ => rank_in::<V, M>(vectors, d, k),
     }
-}
-
-fn rank_fixed<V: AsRef<[f64]>, const D: usize>(vectors: impl Iterator<Item = V>, k: usize) -> bool {
-    rank_in::<V, D>(vectors, D, k)
 }
 
 /// Modified Gram–Schmidt, twice, in buffers of `M ≥ d` coordinates.

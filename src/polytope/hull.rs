@@ -113,7 +113,7 @@ fn hull_with(points: &DMatrix<f64>, check: Check) -> Result<Canonical> {
                     incident[p as usize].push(i);
                 }
             }
-            let v: Vec<usize> = extreme_points(&m, k, r)
+            let v: Vec<usize> = extreme_points(&m, k)
                 .iter()
                 .map(|&p| p as usize)
                 .filter(|&p| {

@@ -251,7 +251,7 @@ pub fn quickhull(
                             c += 1;
                         }
                     }
-                    sort_ids(&mut key[..c]);
+                    key[..c].sort_unstable();
                     let key = RidgeKey::new(&key[..c]);
                     if let Some((of, os)) = ridges.meet(key, nf, s as u32) {
                         w.nbrs[nf as usize * d + s] = of;
@@ -338,7 +338,6 @@ pub fn quickhull(
         } else {
             (Vec::new(), f64::NEG_INFINITY)
         };
-        let live = LiveFacets::of(&w);
         for q in candidates {
             let q = q as usize;
             if radius > 0.0 {
@@ -349,8 +348,15 @@ pub fn quickhull(
                     continue;
                 }
             }
-            let x = &w.pts[q * d..(q + 1) * d];
-            let best = live.farthest_above(x, RECOVERY_FACTOR * tol);
+            let mut best = (RECOVERY_FACTOR * tol, usize::MAX);
+            for f in 0..w.alive.len() {
+                if w.alive[f] {
+                    let dq = w.dist(f, q);
+                    if dq > best.0 {
+                        best = (dq, f);
+                    }
+                }
+            }
             if best.1 != usize::MAX {
                 if w.outside[best.1].is_empty() {
                     pending.push(best.1 as u32);
@@ -366,92 +372,6 @@ pub fn quickhull(
     // that each re-insertion loses again): return the hull as quickhull left it, as before the
     // recovery existed; callers that need every point inside check it (the pre-set does)
     Ok(w.finish())
-}
-
-/// The live facets packed in blocks of [`LANES`], each block coordinate by coordinate, for
-/// the recovery pass: a dense product of the candidate points with every facet, whose
-/// maximum is almost always below the threshold. The last block is padded with facets at
-/// offset +∞, which are never the farthest.
-struct LiveFacets {
-    ids: Vec<u32>,
-    d: usize,
-    /// Block k, coordinate j, lane l: `blocks[(k·d + j)·LANES + l]`.
-    blocks: Vec<f64>,
-    offsets: Vec<f64>,
-}
-
-/// Facets taken together by the recovery pass's maximum (registers of partial maxima).
-const LANES: usize = 4;
-
-impl LiveFacets {
-    fn of(w: &Work<'_>) -> Self {
-        let d = w.d;
-        let ids: Vec<u32> = (0..w.alive.len() as u32)
-            .filter(|&f| w.alive[f as usize])
-            .collect();
-        let nb = ids.len().div_ceil(LANES);
-        let mut blocks = vec![0.0; nb * d * LANES];
-        let mut offsets = vec![f64::INFINITY; nb * LANES];
-        for (slot, &f) in ids.iter().enumerate() {
-            let (k, l) = (slot / LANES, slot % LANES);
-            for j in 0..d {
-                blocks[(k * d + j) * LANES + l] = w.normals[f as usize * d + j];
-            }
-            offsets[slot] = w.offsets[f as usize];
-        }
-        Self {
-            ids,
-            d,
-            blocks,
-            offsets,
-        }
-    }
-
-    /// The facet x is farthest outside of, when that distance exceeds `above` (the first such
-    /// facet on ties), as (distance, facet id); else (`above`, `usize::MAX`). The distances
-    /// are summed over the coordinates in order, as [`Work::dist`] does, so they are its own.
-    fn farthest_above(&self, x: &[f64], above: f64) -> (f64, usize) {
-        let d = self.d;
-        let mut best = (above, usize::MAX);
-        for (k, (block, offs)) in self
-            .blocks
-            .chunks_exact(d * LANES)
-            .zip(self.offsets.chunks_exact(LANES))
-            .enumerate()
-        {
-            let mut acc = [0.0f64; LANES];
-            for (col, &xj) in block.chunks_exact(LANES).zip(x) {
-                for l in 0..LANES {
-                    acc[l] += col[l] * xj;
-                }
-            }
-            let mut hit = false;
-            for l in 0..LANES {
-                acc[l] -= offs[l];
-                hit |= acc[l] > best.0;
-            }
-            // rare: a facet of this block is farther than the best so far; in lane order
-            if hit {
-                for (l, &v) in acc.iter().enumerate() {
-                    if v > best.0 {
-                        best = (v, self.ids[k * LANES + l] as usize);
-                    }
-                }
-            }
-        }
-        best
-    }
-}
-
-/// Sorts the few vertex ids of a ridge name (d − 2 of them) by insertion.
-fn sort_ids(ids: &mut [u32]) {
-    for i in 1..ids.len() {
-        let mut j = i;
-        while j > 0 && ids[j - 1] > ids[j] {
-            ids.swap(j - 1, j);
-            j -= 1;
-        }
-    }
 }
 
 impl Work<'_> {
@@ -608,8 +528,8 @@ fn plane_normal(pts: &[f64], d: usize, vs: &[u32], out: &mut [f64]) -> Result<()
         out.iter_mut().zip(c).for_each(|(o, x)| *o = x / nr);
         return Ok(());
     }
-    // the buffers sized to the dimension: two of MAX_DIM² zeroed per facet were a third of
-    // a 6-D hull, and known bounds let the loops unroll (the operations are the same)
+    // buffers sized to the dimension, so the loops' bounds are known (the operations are the
+    // same; 0.94–1.00 of the time on the clean 6-D fixtures)
     match d {
         5 => householder_normal::<5>(pts, d, vs, out),
         6 => householder_normal::<6>(pts, d, vs, out),

@@ -9,8 +9,9 @@
 //! the second time is matched and its slot is left as matched (a tombstone): the table never
 //! moves entries, so a third sighting of the same name (a broken horizon) is stored as a new,
 //! unmatched entry and counted, exactly as a map that removes matched names would do.
-//! (`std`'s `HashMap` did the same work at about three times the cost: the derived hash fed
-//! the enum's tag byte by byte, and its entries of 64 bytes were moved on removal.)
+//! (`std`'s `HashMap` did the same work, with a derived hash that fed the enum's tag byte by
+//! byte and 64-byte keys moved on removal: its hashing, probing and inserting were 11 % of a
+//! 4-D conversion of 100 tangent rows, this table is 6–7 %.)
 
 /// Most ids of a long name: the kernel's largest dimension, 12, has names of 10 ids.
 pub(super) const LONG_IDS: usize = 12;
