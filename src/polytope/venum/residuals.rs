@@ -5,11 +5,17 @@
 //! made on the primal rows themselves, so each candidate is tested against all m rows. That is
 //! O(m·q) per candidate and, with hundreds of rows and thousands of candidates, the largest
 //! single cost of the polar path (38 % of a 4-D conversion of 400 rows when each row was a
-//! separate vector). The rows are therefore stored column by column, and blocks of
-//! [`BLOCK`] rows are summed over the q columns in registers, a loop the compiler vectorises
-//! (in an AVX2 copy when the processor has it, [`super::wide`]). The sum runs over the columns
-//! in order, as a dot product of one row would, so the residuals are those of the row-by-row
-//! scan.
+//! separate vector). The rows are therefore stored in blocks of [`BLOCK`], each block's
+//! columns and offsets side by side in one run of memory, and a block is summed over the q
+//! columns in registers, a loop the compiler vectorises (in an AVX2 copy when the processor
+//! has it, [`super::wide`]); for 2–6 columns the loop is unrolled and y's entries stay in
+//! registers. The sum runs over the columns in order, as a dot product of one row would, so
+//! the residuals are those of the row-by-row scan.
+//!
+//! The largest residual is only needed when it is a violation (above `active_tol`), and such
+//! a row is active too; so it is taken over the active rows alone, in the rare blocks that
+//! have one, rather than lane by lane through every block. With the block layout this halved
+//! the scan's instructions (callgrind, 4-D, 400 rows: 32.2 M → 16.2 M for 7575 scans).
 
 use super::wide::twin;
 use nalgebra::DVector;
@@ -19,11 +25,10 @@ const BLOCK: usize = 8;
 
 /// The rows `A y ≤ b` (unit rows, rescaled to max |bᵢ| = 1), stored for the residual pass.
 pub(super) struct Residuals {
-    /// A column by column, each column padded to a whole number of blocks: column k is
-    /// `a_cm[k·mp .. (k + 1)·mp]`. The padding rows are 0 with bᵢ = +∞, so their residual
-    /// is −∞: never active, never the largest.
-    a_cm: Vec<f64>,
-    b: Vec<f64>,
+    /// Blocks of [`BLOCK`] rows, each q + 1 lanes long: the block's entries of column 0, …,
+    /// column q − 1, then of b, so that one block is one contiguous run of memory. The last
+    /// block is padded with rows 0 and bᵢ = +∞, whose residual is −∞: never active.
+    blocks: Vec<[f64; BLOCK]>,
     q: usize,
     /// A row is active when its residual is at least −`active_tol`.
     active_tol: f64,
@@ -31,18 +36,20 @@ pub(super) struct Residuals {
 
 impl Residuals {
     pub(super) fn new(rows: &[(&DVector<f64>, f64)], q: usize, active_tol: f64) -> Self {
-        let mp = rows.len().div_ceil(BLOCK).max(1) * BLOCK;
-        let mut a_cm = vec![0.0; mp * q];
-        let mut b = vec![f64::INFINITY; mp];
+        let nb = rows.len().div_ceil(BLOCK).max(1);
+        let mut blocks = vec![[0.0; BLOCK]; nb * (q + 1)];
+        for blk in 0..nb {
+            blocks[blk * (q + 1) + q] = [f64::INFINITY; BLOCK];
+        }
         for (i, (r, rhs)) in rows.iter().enumerate() {
+            let (blk, lane) = (i / BLOCK, i % BLOCK);
             for k in 0..q {
-                a_cm[k * mp + i] = r[k];
+                blocks[blk * (q + 1) + k][lane] = r[k];
             }
-            b[i] = *rhs;
+            blocks[blk * (q + 1) + q][lane] = *rhs;
         }
         Self {
-            a_cm,
-            b,
+            blocks,
             q,
             active_tol,
         }
@@ -51,42 +58,55 @@ impl Residuals {
     twin! {
         Residuals;
         /// The rows active at y (residual ≥ −`active_tol`), in order, and the largest
-        /// residual.
+        /// residual when it is at least −`active_tol` (−∞ when no row is active).
         pub(super) fn scan(&self, y: &[f64]) -> (Vec<usize>, f64) = scan_portable;
     }
 
+    /// The scan, with the column loop unrolled for 2–6 columns (the same sums in the same
+    /// order, with y's entries held in registers across the blocks).
     #[inline(always)]
     fn scan_portable(&self, y: &[f64]) -> (Vec<usize>, f64) {
-        let mp = self.b.len();
-        let y = &y[..self.q];
-        let mut active = Vec::with_capacity(2 * self.q);
+        match self.q {
+            2 => self.scan_in::<2>(y),
+            3 => self.scan_in::<3>(y),
+            4 => self.scan_in::<4>(y),
+            5 => self.scan_in::<5>(y),
+            6 => self.scan_in::<6>(y),
+            _ => self.scan_in::<0>(y),
+        }
+    }
+
+    /// `Q` columns, or `self.q` of them when `Q` is 0.
+    #[inline(always)]
+    fn scan_in<const Q: usize>(&self, y: &[f64]) -> (Vec<usize>, f64) {
+        let q = if Q == 0 { self.q } else { Q };
+        let y = &y[..q];
+        let mut active = Vec::with_capacity(2 * q);
         let tol = self.active_tol;
-        // the largest residual lane by lane: one serial chain of maxima through all m rows
-        // would cost more than the products themselves
-        let mut lanes = [f64::NEG_INFINITY; BLOCK];
-        for first in (0..mp).step_by(BLOCK) {
+        // a violated row (residual > tol) is above −tol too, so the largest residual, when it
+        // matters, is that of an active row: only blocks with one need a closer look
+        let mut worst = f64::NEG_INFINITY;
+        for (blk, lanes) in self.blocks.chunks_exact(q + 1).enumerate() {
+            let (cols, b) = lanes.split_at(q);
             let mut acc = [0.0; BLOCK];
-            for (a_k, &yk) in self.a_cm.chunks_exact(mp).zip(y) {
-                let a_k: &[f64; BLOCK] = a_k[first..first + BLOCK].try_into().expect("a block");
+            for (a_k, &yk) in cols.iter().zip(y) {
                 for (s, &aik) in acc.iter_mut().zip(a_k) {
                     *s += aik * yk;
                 }
             }
-            let b: &[f64; BLOCK] = self.b[first..first + BLOCK].try_into().expect("a block");
-            for (s, &bi) in acc.iter_mut().zip(b) {
+            for (s, &bi) in acc.iter_mut().zip(&b[0]) {
                 *s -= bi;
             }
             // most blocks hold no active row: one vectorised test passes them over
-            let any_active = acc.iter().fold(false, |any, &r| any | (r >= -tol));
-            for (w, &r) in lanes.iter_mut().zip(&acc) {
-                *w = if r > *w { r } else { *w };
-            }
-            if any_active {
-                active.extend((0..BLOCK).filter(|&l| acc[l] >= -tol).map(|l| first + l));
+            if acc.iter().fold(false, |any, &r| any | (r >= -tol)) {
+                for (l, &r) in acc.iter().enumerate() {
+                    if r >= -tol {
+                        active.push(blk * BLOCK + l);
+                        worst = worst.max(r);
+                    }
+                }
             }
         }
-        // the maximum does not depend on the order it is taken in
-        let worst = lanes.iter().fold(f64::NEG_INFINITY, |w, &l| w.max(l));
         (active, worst)
     }
 }
@@ -146,6 +166,16 @@ mod tests {
                 let (act0, worst0) = by_rows(&rows, &y);
                 assert_eq!(act, act0, "q {q}, m {m}");
                 assert_eq!(worst.to_bits(), worst0.to_bits(), "q {q}, m {m}");
+                // deep inside every row: nothing active, and no largest residual reported
+                let inside = DVector::from_fn(q, |k, _| y[k] + 10.0 * (k as f64 + 1.0));
+                let far = Residuals::new(
+                    &a.iter()
+                        .map(|r| (r, r.dot(&inside) + 1.0))
+                        .collect::<Vec<_>>(),
+                    q,
+                    ACTIVE_TOL,
+                );
+                assert_eq!(far.scan(inside.as_slice()), (vec![], f64::NEG_INFINITY));
                 assert_eq!((act.clone(), worst.to_bits()), {
                     let (a1, w1) = blocked.scan_portable(y.as_slice());
                     (a1, w1.to_bits())
