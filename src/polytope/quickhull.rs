@@ -375,7 +375,9 @@ pub fn quickhull(
 }
 
 impl Work<'_> {
-    #[inline]
+    // inlined into quickhull's loops: as a call it was 11 % of a 4-D polar hull's
+    // instructions (callgrind), a third of them the call itself
+    #[inline(always)]
     fn dist(&self, f: usize, p: usize) -> f64 {
         let d = self.d;
         dot(
@@ -513,8 +515,21 @@ fn plane_normal(pts: &[f64], d: usize, vs: &[u32], out: &mut [f64]) -> Result<()
     }
     if d == 4 {
         // generalised cross product: nᵢ = (−1)ⁱ det(E without column i), E the 3 × 4 edges
-        let e: [[f64; 4]; 3] =
-            std::array::from_fn(|r| std::array::from_fn(|j| p(vs[r + 1], j) - p(vs[0], j)));
+        // the points read once as arrays (through the closure, each entry was a bounds
+        // check and the nested from_fn a call per row: 4 % of a 4-D polar hull)
+        let x = |v: u32| -> &[f64; 4] {
+            pts[v as usize * 4..v as usize * 4 + 4]
+                .try_into()
+                .expect("4 coordinates")
+        };
+        let x0 = x(vs[0]);
+        let mut e = [[0.0; 4]; 3];
+        for (er, &v) in e.iter_mut().zip(&vs[1..4]) {
+            let xr = x(v);
+            for j in 0..4 {
+                er[j] = xr[j] - x0[j];
+            }
+        }
         let det3 = |c0: usize, c1: usize, c2: usize| {
             e[0][c0] * (e[1][c1] * e[2][c2] - e[1][c2] * e[2][c1])
                 - e[0][c1] * (e[1][c0] * e[2][c2] - e[1][c2] * e[2][c0])

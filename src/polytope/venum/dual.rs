@@ -120,12 +120,29 @@ const FULL_RANK_BY_DET: f64 = 1e-6;
 /// Indices of the points that have no earlier point within `tol` (∞-norm), in order: a sweep
 /// over the points sorted by their first coordinate, O(k log k) for well-separated points.
 pub(super) fn first_of_duplicates(points: &[DVector<f64>], tol: f64) -> Vec<usize> {
-    let mut order: Vec<usize> = (0..points.len()).collect();
-    order.sort_unstable_by(|&a, &b| points[a][0].total_cmp(&points[b][0]).then(a.cmp(&b)));
+    first_of_duplicates_in(points, &by_first(points), tol)
+}
+
+/// The points' first coordinates with their indices, sorted (ties by index): the sweep's
+/// order, made once when several tolerances sweep the same points.
+pub(super) fn by_first(points: &[DVector<f64>]) -> Vec<(f64, usize)> {
+    // keys copied out of the vectors: sorting indices that read them through two
+    // indirections was 7 % of a 4-D conversion of 400 rows (callgrind)
+    let mut keyed: Vec<(f64, usize)> = points.iter().map(|p| p[0]).zip(0..).collect();
+    keyed.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    keyed
+}
+
+/// [`first_of_duplicates`] over the order [`by_first`] gave.
+pub(super) fn first_of_duplicates_in(
+    points: &[DVector<f64>],
+    sorted: &[(f64, usize)],
+    tol: f64,
+) -> Vec<usize> {
     let mut dup = vec![false; points.len()];
-    for (pos, &i) in order.iter().enumerate() {
-        for &j in &order[pos + 1..] {
-            if points[j][0] - points[i][0] > tol {
+    for (pos, &(xi, i)) in sorted.iter().enumerate() {
+        for &(xj, j) in &sorted[pos + 1..] {
+            if xj - xi > tol {
                 break;
             }
             let close = points[i]
@@ -448,8 +465,9 @@ pub(super) fn dual_vertices(
     }
     // a dual facet split in two by rounding yields two copies of one vertex: keep the first;
     // copies further apart than the distance tolerance are distinct vertices of a cluster
-    let keep = first_of_duplicates(&verts_red, VERTEX_MERGE_TOL);
-    if first_of_duplicates(&verts_red, DIST_TOL).len() != keep.len() {
+    let sorted = by_first(&verts_red);
+    let keep = first_of_duplicates_in(&verts_red, &sorted, VERTEX_MERGE_TOL);
+    if first_of_duplicates_in(&verts_red, &sorted, DIST_TOL).len() != keep.len() {
         return Err(PolytopeError::Numerical(
             "distinct vertices closer than the merge tolerance: a cluster of vertices".into(),
         ));
