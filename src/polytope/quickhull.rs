@@ -387,7 +387,23 @@ impl Work<'_> {
     }
 
     fn new_facet(&mut self, vs: &[u32], ns: &[u32]) -> Result<u32> {
-        let d = self.d;
+        // the dimension as a constant for 2–6-D: the slices' bounds, the dispatch of `dot`
+        // and of `plane_normal` fold away (the same operations, so the same bits)
+        match self.d {
+            2 => self.new_facet_in::<2>(vs, ns),
+            3 => self.new_facet_in::<3>(vs, ns),
+            4 => self.new_facet_in::<4>(vs, ns),
+            5 => self.new_facet_in::<5>(vs, ns),
+            6 => self.new_facet_in::<6>(vs, ns),
+            _ => self.new_facet_in::<0>(vs, ns),
+        }
+    }
+
+    /// [`Self::new_facet`] in `D` dimensions, or `self.d` of them when `D` is 0.
+    #[inline(always)]
+    fn new_facet_in<const D: usize>(&mut self, vs: &[u32], ns: &[u32]) -> Result<u32> {
+        let d = if D == 0 { self.d } else { D };
+        let (vs, ns) = (&vs[..d], &ns[..d]);
         let mut normal = [0.0; MAX_DIM];
         plane_normal(self.pts, d, vs, &mut normal[..d])?;
         let v0 = &self.pts[vs[0] as usize * d..(vs[0] as usize + 1) * d];
@@ -486,6 +502,7 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
 /// Unit normal of the hyperplane through the d points `vs` (row-major coordinates in `pts`):
 /// the last column of Q in the Householder QR of the d × (d − 1) matrix of edge vectors.
 #[allow(clippy::needless_range_loop)] // Householder QR reads clearest with explicit indices
+#[inline(always)] // into new_facet_in, where d is a constant
 fn plane_normal(pts: &[f64], d: usize, vs: &[u32], out: &mut [f64]) -> Result<()> {
     let p = |v: u32, j: usize| pts[v as usize * d + j];
     if d == 2 {
