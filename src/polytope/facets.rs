@@ -61,13 +61,29 @@ fn find(parent: &mut [u32], mut x: u32) -> u32 {
     x
 }
 
+#[inline(always)]
 fn dist(pts: &[f64], d: usize, normal: &[f64], offset: f64, p: u32) -> f64 {
     super::quickhull::dot(normal, &pts[p as usize * d..(p as usize + 1) * d]) - offset
 }
 
 /// Merge coplanar simplices of `hull` (whose points are `pts`, row-major) into facets.
 pub fn merge(hull: &SimplicialHull, pts: &[f64], tol: f64) -> MergedFacets {
-    let d = hull.dim;
+    // the dimension as a constant for 2–6-D, as in quickhull's facet construction (the same
+    // operations, so the same bits)
+    match hull.dim {
+        2 => merge_in::<2>(hull, pts, tol),
+        3 => merge_in::<3>(hull, pts, tol),
+        4 => merge_in::<4>(hull, pts, tol),
+        5 => merge_in::<5>(hull, pts, tol),
+        6 => merge_in::<6>(hull, pts, tol),
+        _ => merge_in::<0>(hull, pts, tol),
+    }
+}
+
+/// [`merge`] in `D` dimensions, or `hull.dim` of them when `D` is 0.
+#[inline(always)]
+fn merge_in<const D: usize>(hull: &SimplicialHull, pts: &[f64], tol: f64) -> MergedFacets {
+    let d = if D == 0 { hull.dim } else { D };
     let nf = hull.len();
     let mut parent: Vec<u32> = (0..nf as u32).collect();
     for f in 0..nf {
