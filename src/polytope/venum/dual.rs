@@ -379,7 +379,48 @@ fn pivot_fallback(
         m.dedup();
     }
     let verts: Vec<DVector<f64>> = keep.iter().map(|&i| verts[i].clone()).collect();
-    facets_from_incidence(&urows, uniq, verts, &merged, q)
+    let mut incidence = Incidence::with_capacity(merged.len(), merged.len() * q);
+    merged.iter().for_each(|m| incidence.push(m));
+    facets_from_incidence(&urows, uniq, verts, &incidence, q)
+}
+
+/// The rows active at each vertex, all in one array (vertex v's are
+/// `rows[starts[v]..starts[v + 1]]`): one vector per vertex was a third of the polar path's
+/// allocations.
+pub(super) struct Incidence {
+    rows: Vec<usize>,
+    starts: Vec<usize>,
+}
+
+impl Incidence {
+    fn with_capacity(vertices: usize, rows: usize) -> Self {
+        let mut starts = Vec::with_capacity(vertices + 1);
+        starts.push(0);
+        Self {
+            rows: Vec::with_capacity(rows),
+            starts,
+        }
+    }
+
+    fn push(&mut self, active: &[usize]) {
+        self.rows.extend_from_slice(active);
+        self.starts.push(self.rows.len());
+    }
+
+    fn len(&self) -> usize {
+        self.starts.len() - 1
+    }
+
+    fn of(&self, v: usize) -> &[usize] {
+        &self.rows[self.starts[v]..self.starts[v + 1]]
+    }
+
+    /// The vertices `keep`, in that order.
+    fn kept(&self, keep: &[usize]) -> Self {
+        let mut out = Self::with_capacity(keep.len(), self.rows.len());
+        keep.iter().for_each(|&v| out.push(self.of(v)));
+        out
+    }
 }
 
 /// The rows whose vertices span a (q − 1)-flat are the facets; fewer than q + 1 of either is a
@@ -388,12 +429,12 @@ fn facets_from_incidence(
     urows: &[(&DVector<f64>, f64)],
     uniq: &[usize],
     verts_red: Vec<DVector<f64>>,
-    active_of: &[Vec<usize>],
+    active_of: &Incidence,
     q: usize,
 ) -> Result<(Vec<usize>, Vec<DVector<f64>>)> {
     // the vertices on each row, all rows in one array (row r's are `on[start[r]..start[r + 1]]`)
     let mut start = vec![0usize; urows.len() + 1];
-    for &r in active_of.iter().flatten() {
+    for &r in &active_of.rows {
         start[r + 1] += 1;
     }
     for r in 0..urows.len() {
@@ -401,8 +442,8 @@ fn facets_from_incidence(
     }
     let mut on = vec![0usize; start[urows.len()]];
     let mut fill = start.clone();
-    for (vi, act) in active_of.iter().enumerate() {
-        for &r in act {
+    for vi in 0..active_of.len() {
+        for &r in active_of.of(vi) {
             on[fill[r]] = vi;
             fill[r] += 1;
         }
@@ -452,15 +493,22 @@ pub(super) fn dual_vertices(
     let residuals = Residuals::new(&urows, q, ACTIVE_TOL);
     let nc = merged.len();
     let mut verts_red: Vec<DVector<f64>> = Vec::with_capacity(nc);
-    let mut active_of: Vec<Vec<usize>> = Vec::with_capacity(nc);
-    let mut buf = Vec::new();
+    let mut active_of = Incidence::with_capacity(nc, nc * q);
+    let (mut buf, mut active) = (Vec::new(), Vec::new());
     for g in 0..nc {
         let (nu, beta, members) = (merged.normal(g), merged.offsets[g], merged.members(g));
-        if let Some((y, active)) =
-            judge_candidate(&urows, &residuals, c, nu, beta, members, &mut buf)?
-        {
+        if let Some(y) = judge_candidate(
+            &urows,
+            &residuals,
+            c,
+            nu,
+            beta,
+            members,
+            &mut buf,
+            &mut active,
+        )? {
             verts_red.push(y);
-            active_of.push(active);
+            active_of.push(&active);
         }
     }
     // a dual facet split in two by rounding yields two copies of one vertex: keep the first;
@@ -476,18 +524,15 @@ pub(super) fn dual_vertices(
         .iter()
         .map(|&i| std::mem::replace(&mut verts_red[i], DVector::zeros(0)))
         .collect();
-    let active_of: Vec<Vec<usize>> = keep
-        .iter()
-        .map(|&i| std::mem::take(&mut active_of[i]))
-        .collect();
+    let active_of = active_of.kept(&keep);
     facets_from_incidence(&urows, uniq, verts_red, &active_of, q)
 }
 
 /// The vertex of the polar facet (ν, β) with the dual points `members` on it: refined on the
 /// rows the dual hull puts through it, then on the rows active at the refined point (if that
-/// system is consistent), and judged by the definitions. `Some((y, active rows))` for a vertex,
-/// `None` for a point inside a face, an error when rounding defeated the polar hull. `buf` is
-/// scratch for the member rows.
+/// system is consistent), and judged by the definitions. `Some(y)` for a vertex, whose active
+/// rows are then in `active`; `None` for a point inside a face; an error when rounding defeated
+/// the polar hull. `buf` is scratch for the member rows.
 fn judge_candidate(
     urows: &[(&DVector<f64>, f64)],
     residuals: &Residuals,
@@ -496,7 +541,8 @@ fn judge_candidate(
     beta: f64,
     members: &[u32],
     buf: &mut Vec<usize>,
-) -> Result<Option<(DVector<f64>, Vec<usize>)>> {
+    active: &mut Vec<usize>,
+) -> Result<Option<DVector<f64>>> {
     let q = c.len();
     let mut y = c + DVector::from_column_slice(nu) / beta;
     buf.clear();
@@ -504,11 +550,11 @@ fn judge_candidate(
     let members = &*buf;
     let first = refine(urows, members, q, &mut y);
     // one pass over the rows: residuals give both the active set and the worst violation
-    let (mut active, mut worst) = residuals.scan(y.as_slice());
+    let mut worst = residuals.scan(y.as_slice(), active);
     // the member rows' determinant speaks for the active rows when they are the same rows
-    let mut det = first.det.filter(|_| active == *members);
-    if active != *members && refine(urows, &active, q, &mut y).accepted {
-        (active, worst) = residuals.scan(y.as_slice());
+    let mut det = first.det.filter(|_| *active == *members);
+    if *active != *members && refine(urows, active, q, &mut y).accepted {
+        worst = residuals.scan(y.as_slice(), active);
         det = None;
     }
     if worst > ACTIVE_TOL {
@@ -535,7 +581,7 @@ fn judge_candidate(
             )));
         }
     }
-    Ok(Some((y, active)))
+    Ok(Some(y))
 }
 
 pub(super) fn finish(

@@ -57,31 +57,32 @@ impl Residuals {
 
     twin! {
         Residuals;
-        /// The rows active at y (residual ≥ −`active_tol`), in order, and the largest
-        /// residual when it is at least −`active_tol` (−∞ when no row is active).
-        pub(super) fn scan(&self, y: &[f64]) -> (Vec<usize>, f64) = scan_portable;
+        /// The rows active at y (residual ≥ −`active_tol`), in order, written to `active`,
+        /// and the largest residual when it is at least −`active_tol` (−∞ when no row is
+        /// active).
+        pub(super) fn scan(&self, y: &[f64], active: &mut Vec<usize>) -> f64 = scan_portable;
     }
 
     /// The scan, with the column loop unrolled for 2–6 columns (the same sums in the same
     /// order, with y's entries held in registers across the blocks).
     #[inline(always)]
-    fn scan_portable(&self, y: &[f64]) -> (Vec<usize>, f64) {
+    fn scan_portable(&self, y: &[f64], active: &mut Vec<usize>) -> f64 {
+        active.clear();
         match self.q {
-            2 => self.scan_in::<2>(y),
-            3 => self.scan_in::<3>(y),
-            4 => self.scan_in::<4>(y),
-            5 => self.scan_in::<5>(y),
-            6 => self.scan_in::<6>(y),
-            _ => self.scan_in::<0>(y),
+            2 => self.scan_in::<2>(y, active),
+            3 => self.scan_in::<3>(y, active),
+            4 => self.scan_in::<4>(y, active),
+            5 => self.scan_in::<5>(y, active),
+            6 => self.scan_in::<6>(y, active),
+            _ => self.scan_in::<0>(y, active),
         }
     }
 
     /// `Q` columns, or `self.q` of them when `Q` is 0.
     #[inline(always)]
-    fn scan_in<const Q: usize>(&self, y: &[f64]) -> (Vec<usize>, f64) {
+    fn scan_in<const Q: usize>(&self, y: &[f64], active: &mut Vec<usize>) -> f64 {
         let q = if Q == 0 { self.q } else { Q };
         let y = &y[..q];
-        let mut active = Vec::with_capacity(2 * q);
         let tol = self.active_tol;
         // a violated row (residual > tol) is above −tol too, so the largest residual, when it
         // matters, is that of an active row: only blocks with one need a closer look
@@ -107,7 +108,7 @@ impl Residuals {
                 }
             }
         }
-        (active, worst)
+        worst
     }
 }
 
@@ -162,7 +163,9 @@ mod tests {
                     .collect();
                 let rows: Vec<(&DVector<f64>, f64)> = a.iter().zip(b.iter().copied()).collect();
                 let blocked = Residuals::new(&rows, q, ACTIVE_TOL);
-                let (act, worst) = blocked.scan(y.as_slice());
+                // the buffer starts dirty: the scan must clear it
+                let mut act = vec![usize::MAX; 3];
+                let worst = blocked.scan(y.as_slice(), &mut act);
                 let (act0, worst0) = by_rows(&rows, &y);
                 assert_eq!(act, act0, "q {q}, m {m}");
                 assert_eq!(worst.to_bits(), worst0.to_bits(), "q {q}, m {m}");
@@ -175,11 +178,12 @@ mod tests {
                     q,
                     ACTIVE_TOL,
                 );
-                assert_eq!(far.scan(inside.as_slice()), (vec![], f64::NEG_INFINITY));
-                assert_eq!((act.clone(), worst.to_bits()), {
-                    let (a1, w1) = blocked.scan_portable(y.as_slice());
-                    (a1, w1.to_bits())
-                });
+                let mut none = vec![0];
+                let far_worst = far.scan(inside.as_slice(), &mut none);
+                assert_eq!((none, far_worst), (vec![], f64::NEG_INFINITY));
+                let mut a1 = vec![7];
+                let w1 = blocked.scan_portable(y.as_slice(), &mut a1);
+                assert_eq!((act.clone(), worst.to_bits()), (a1, w1.to_bits()));
             }
         }
     }
