@@ -120,6 +120,29 @@ pub fn quickhull(
             "quickhull supports dimensions 2..={MAX_DIM}, got {d}"
         )));
     }
+    // the dimension as a constant for 2–6-D: the point–facet distances in the loops below
+    // are then unrolled, without bounds checks or a dispatch on the length (the same sums, so
+    // the same bits)
+    match d {
+        2 => quickhull_in::<2>(pts, d, simplex, tol, check),
+        3 => quickhull_in::<3>(pts, d, simplex, tol, check),
+        4 => quickhull_in::<4>(pts, d, simplex, tol, check),
+        5 => quickhull_in::<5>(pts, d, simplex, tol, check),
+        6 => quickhull_in::<6>(pts, d, simplex, tol, check),
+        _ => quickhull_in::<0>(pts, d, simplex, tol, check),
+    }
+}
+
+/// [`quickhull`] in `D` dimensions (`D` = `d`), or in `d` of them when `D` is 0.
+fn quickhull_in<const D: usize>(
+    pts: &[f64],
+    d: usize,
+    simplex: &[usize],
+    tol: f64,
+    check: Check,
+) -> Result<SimplicialHull> {
+    debug_assert!(D == 0 || D == d);
+    let d = if D == 0 { d } else { D };
     assert_eq!(simplex.len(), d + 1, "start simplex must have d + 1 points");
     let k = pts.len() / d;
     let mut w = Work {
@@ -148,7 +171,7 @@ pub fn quickhull(
             .map(|j| simplex[j] as u32)
             .collect();
         let ns: Vec<u32> = (0..=d).filter(|&j| j != i).map(|j| j as u32).collect();
-        w.new_facet(&vs, &ns)?;
+        w.new_facet_in::<D>(&vs, &ns)?;
     }
     let mut in_simplex = vec![false; k];
     for &s in simplex {
@@ -159,7 +182,7 @@ pub fn quickhull(
             continue;
         }
         for f in 0..=d {
-            if w.dist(f, p) > tol {
+            if w.dist_in::<D>(f, p) > tol {
                 w.outside[f].push(p as u32);
                 break;
             }
@@ -189,7 +212,10 @@ pub fn quickhull(
             // the apex: the outside point farthest from f
             let apex = *w.outside[f]
                 .iter()
-                .max_by(|&&a, &&b| w.dist(f, a as usize).total_cmp(&w.dist(f, b as usize)))
+                .max_by(|&&a, &&b| {
+                    w.dist_in::<D>(f, a as usize)
+                        .total_cmp(&w.dist_in::<D>(f, b as usize))
+                })
                 .expect("non-empty") as usize;
             stamp = stamp.wrapping_add(2);
             if stamp == 0 || stamp == 1 {
@@ -210,7 +236,7 @@ pub fn quickhull(
                     if w.mark[nb] == vis {
                         continue;
                     }
-                    if w.mark[nb] != invis && w.dist(nb, apex) > tol {
+                    if w.mark[nb] != invis && w.dist_in::<D>(nb, apex) > tol {
                         w.mark[nb] = vis;
                         visible.push(nb as u32);
                     } else {
@@ -231,7 +257,7 @@ pub fn quickhull(
                 let nb = w.nbrs[g * d + j];
                 ns.iter_mut().for_each(|x| *x = DEAD);
                 ns[j] = nb;
-                let nf = w.new_facet(&vs, &ns)?;
+                let nf = w.new_facet_in::<D>(&vs, &ns)?;
                 // the invisible neighbour now faces the new facet
                 let nbu = nb as usize;
                 let slot = (0..d)
@@ -282,7 +308,7 @@ pub fn quickhull(
                 // the best new facet (largest distance): the apex chosen later is then truly far
                 let mut best = (tol, u32::MAX);
                 for &nf in &created {
-                    let dq = w.dist(nf as usize, q);
+                    let dq = w.dist_in::<D>(nf as usize, q);
                     if dq > best.0 {
                         best = (dq, nf);
                     }
@@ -351,7 +377,7 @@ pub fn quickhull(
             let mut best = (RECOVERY_FACTOR * tol, usize::MAX);
             for f in 0..w.alive.len() {
                 if w.alive[f] {
-                    let dq = w.dist(f, q);
+                    let dq = w.dist_in::<D>(f, q);
                     if dq > best.0 {
                         best = (dq, f);
                     }
@@ -378,28 +404,18 @@ impl Work<'_> {
     // inlined into quickhull's loops: as a call it was 11 % of a 4-D polar hull's
     // instructions (callgrind), a third of them the call itself
     #[inline(always)]
-    fn dist(&self, f: usize, p: usize) -> f64 {
-        let d = self.d;
+    fn dist_in<const D: usize>(&self, f: usize, p: usize) -> f64 {
+        let d = if D == 0 { self.d } else { D };
         dot(
             &self.normals[f * d..(f + 1) * d],
             &self.pts[p * d..(p + 1) * d],
         ) - self.offsets[f]
     }
 
-    fn new_facet(&mut self, vs: &[u32], ns: &[u32]) -> Result<u32> {
-        // the dimension as a constant for 2–6-D: the slices' bounds, the dispatch of `dot`
-        // and of `plane_normal` fold away (the same operations, so the same bits)
-        match self.d {
-            2 => self.new_facet_in::<2>(vs, ns),
-            3 => self.new_facet_in::<3>(vs, ns),
-            4 => self.new_facet_in::<4>(vs, ns),
-            5 => self.new_facet_in::<5>(vs, ns),
-            6 => self.new_facet_in::<6>(vs, ns),
-            _ => self.new_facet_in::<0>(vs, ns),
-        }
-    }
-
-    /// [`Self::new_facet`] in `D` dimensions, or `self.d` of them when `D` is 0.
+    /// A new facet through the points `vs` with neighbours `ns`, oriented away from the
+    /// interior point, in `D` dimensions (or `self.d` of them when `D` is 0): with the
+    /// dimension a constant, the slices' bounds, the dispatch of `dot` and `plane_normal`'s
+    /// branches fold away (the same operations, so the same bits).
     #[inline(always)]
     fn new_facet_in<const D: usize>(&mut self, vs: &[u32], ns: &[u32]) -> Result<u32> {
         let d = if D == 0 { self.d } else { D };
