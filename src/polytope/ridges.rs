@@ -92,6 +92,9 @@ impl RidgeTable {
 
     /// The facet and slot that gave `key` before, now matched with (facet, opposite); or
     /// `None`, when this is its first sighting, which is stored.
+    // inlined into quickhull's cone loop: as a call it was 6 % of a 4-D polar hull's
+    // instructions (callgrind)
+    #[inline(always)]
     pub(super) fn meet(&mut self, key: RidgeKey, facet: u32, opposite: u32) -> Option<(u32, u32)> {
         let mask = self.tags.len() - 1;
         let open = self.generation << 1;
