@@ -494,21 +494,12 @@ pub(super) fn dual_vertices(
     let nc = merged.len();
     let mut verts_red: Vec<DVector<f64>> = Vec::with_capacity(nc);
     let mut active_of = Incidence::with_capacity(nc, nc * q);
-    let (mut buf, mut active) = (Vec::new(), Vec::new());
+    let mut scratch = Scratch::default();
     for g in 0..nc {
         let (nu, beta, members) = (merged.normal(g), merged.offsets[g], merged.members(g));
-        if let Some(y) = judge_candidate(
-            &urows,
-            &residuals,
-            c,
-            nu,
-            beta,
-            members,
-            &mut buf,
-            &mut active,
-        )? {
+        if let Some(y) = judge_candidate(&urows, &residuals, c, nu, beta, members, &mut scratch)? {
             verts_red.push(y);
-            active_of.push(&active);
+            active_of.push(&scratch.active);
         }
     }
     // a dual facet split in two by rounding yields two copies of one vertex: keep the first;
@@ -528,11 +519,19 @@ pub(super) fn dual_vertices(
     facets_from_incidence(&urows, uniq, verts_red, &active_of, q)
 }
 
+/// Buffers of [`judge_candidate`], reused from candidate to candidate: the member rows, and
+/// the rows active at the vertex.
+#[derive(Default)]
+struct Scratch {
+    members: Vec<usize>,
+    active: Vec<usize>,
+}
+
 /// The vertex of the polar facet (ν, β) with the dual points `members` on it: refined on the
 /// rows the dual hull puts through it, then on the rows active at the refined point (if that
 /// system is consistent), and judged by the definitions. `Some(y)` for a vertex, whose active
-/// rows are then in `active`; `None` for a point inside a face; an error when rounding defeated
-/// the polar hull. `buf` is scratch for the member rows.
+/// rows are then in `scratch.active`; `None` for a point inside a face; an error when rounding
+/// defeated the polar hull.
 fn judge_candidate(
     urows: &[(&DVector<f64>, f64)],
     residuals: &Residuals,
@@ -540,11 +539,14 @@ fn judge_candidate(
     nu: &[f64],
     beta: f64,
     members: &[u32],
-    buf: &mut Vec<usize>,
-    active: &mut Vec<usize>,
+    scratch: &mut Scratch,
 ) -> Result<Option<DVector<f64>>> {
     let q = c.len();
     let mut y = c + DVector::from_column_slice(nu) / beta;
+    let Scratch {
+        members: buf,
+        active,
+    } = scratch;
     buf.clear();
     buf.extend(members.iter().map(|&m| m as usize));
     let members = &*buf;
