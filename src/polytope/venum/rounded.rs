@@ -11,6 +11,7 @@
 //! their degeneracy is exact, which the polar hull handles and the walk pays for.
 
 use crate::polytope::hrep::HRep;
+use std::fmt::Write;
 
 /// At most this many significant digits: a number that survives a round trip through 12
 /// digits was printed with at most 12.
@@ -24,9 +25,31 @@ const NICE_DIGITS: usize = 5;
 /// as close as any other. The shortest form (`{:e}`) is a fast path of the formatter, where
 /// a fixed precision takes its slow exact one.
 fn significant_digits(x: f64) -> usize {
-    let s = format!("{:e}", x.abs());
-    let mantissa = s.split('e').next().unwrap_or("");
-    mantissa.bytes().filter(u8::is_ascii_digit).count()
+    let mut count = MantissaDigits::default();
+    // writing into the counter cannot fail; the digits are counted as they are written,
+    // without a string per number (an allocation per entry of A was a third of this test)
+    let _ = write!(count, "{:e}", x.abs());
+    count.digits
+}
+
+/// Counts the digits written before the exponent's `e`.
+#[derive(Default)]
+struct MantissaDigits {
+    digits: usize,
+    in_exponent: bool,
+}
+
+impl std::fmt::Write for MantissaDigits {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        for b in s.bytes() {
+            if b == b'e' {
+                self.in_exponent = true;
+            } else if !self.in_exponent && b.is_ascii_digit() {
+                self.digits += 1;
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Every number of the row normals has at most [`ROUNDED_DIGITS`] significant digits, and at
