@@ -54,6 +54,11 @@
 //!   factorisation and basic solution at least every [`PIVOTS_PER_FACTORISATION`] pivots
 //!   keep rounding from accumulating along a walk.
 //!
+//! - *Memory.* A vertex's edges are stored flat ([`Edges`]), the products A·d go into one
+//!   buffer per walker, and the m slacks of a vertex walked are handed to the next vertex
+//!   found: per vertex, the allocations were a fifth of a rounded 4-D walk's instructions,
+//!   and the 6-D walks of 1513 rows take 0.85 of the time without them.
+//!
 //! - *Batches.* On large inputs the queued vertices are walked in parallel, in batches whose
 //!   new vertices a serial commit names in queue order, so the answer is the serial walk's
 //!   bit for bit ([`walk`]).
@@ -71,7 +76,9 @@ use rustc_hash::{FxHashMap, FxHasher};
 use std::collections::{BTreeMap, VecDeque};
 use std::hash::Hasher;
 
+mod edges;
 mod walk;
+use edges::{edge_line, edges_at, pivot_edges, Edges, PIVOTS_PER_FACTORISATION};
 pub(super) use walk::pivot_vertices;
 
 /// A row is active at a point when its slack is at most this, relative to the row's norm and
@@ -176,63 +183,74 @@ impl Rows {
         /// more than twice γ_q (the margin also holds V's own rounding, |v.lo| ≤ ε|v.hi|). The
         /// looser bound (against |A|·|V|) costs a second product nothing, and only decides which
         /// rows, already within rounding of zero, are looked at exactly.
-        fn products(&self, v: &DMatrix<f64>) -> (DMatrix<f64>, Vec<f64>) = products_portable;
+        fn products(&self, v: &DMatrix<f64>, out: &mut Vec<f64>) -> Vec<f64> = products_portable;
     }
+    /// A·V into `out` (m × k, column-major; the walk reuses the buffer from vertex to vertex),
+    /// and the columns' error factors.
     #[inline(always)]
-    fn products_portable(&self, v: &DMatrix<f64>) -> (DMatrix<f64>, Vec<f64>) {
+    fn products_portable(&self, v: &DMatrix<f64>, out: &mut Vec<f64>) -> Vec<f64> {
         let vmax = v.column_iter().map(|c| c.amax() * self.gamma).collect();
-        // axpys down the columns of A (independent lanes, no reduction chains)
-        let (m, q, k) = (self.len(), self.q, v.ncols());
-        let mut p = DMatrix::zeros(m, k);
-        let a = self.a_cm.as_slice();
-        for (out, col) in p
-            .as_mut_slice()
-            .chunks_exact_mut(m)
-            .zip(v.as_slice().chunks_exact(q))
-        {
-            // blocks of rows, each summed over A's columns in registers: one write per row
-            // instead of q read-modify-writes
-            let mut blocks = out.chunks_exact_mut(ROW_BLOCK);
-            for (block, o) in blocks.by_ref().enumerate() {
-                let first = block * ROW_BLOCK;
-                let mut acc = [0.0; ROW_BLOCK];
-                for (a_k, &x) in a.chunks_exact(m).zip(col) {
-                    let a_k: &[f64; ROW_BLOCK] =
-                        a_k[first..first + ROW_BLOCK].try_into().expect("a block");
-                    for (s, &aik) in acc.iter_mut().zip(a_k) {
-                        *s += aik * x;
-                    }
-                }
-                let o: &mut [f64; ROW_BLOCK] = o.try_into().expect("a block");
-                *o = acc;
-            }
-            let rest = blocks.into_remainder();
-            let first = m - rest.len();
-            for (a_k, &x) in a.chunks_exact(m).zip(col) {
-                for (o, &aik) in rest.iter_mut().zip(&a_k[first..]) {
-                    *o += aik * x;
-                }
-            }
+        out.clear();
+        out.reserve(self.len() * v.ncols());
+        for col in v.as_slice().chunks_exact(self.q) {
+            self.row_sums(col, |sums| out.extend_from_slice(sums));
         }
-        (p, vmax)
+        vmax
+    }
+    /// aᵢ·x for every row, block after block of [`ROW_BLOCK`] rows (the last one shorter), each
+    /// summed over A's columns in registers: axpys down the columns of A, independent lanes
+    /// instead of a reduction chain per row. Every sum starts at 0 and adds the columns in
+    /// order, as a dot product of one row would.
+    #[inline(always)]
+    fn row_sums(&self, x: &[f64], mut sink: impl FnMut(&[f64])) {
+        let m = self.len();
+        if m == 0 {
+            return;
+        }
+        let a = self.a_cm.as_slice();
+        let full = m - m % ROW_BLOCK;
+        for first in (0..full).step_by(ROW_BLOCK) {
+            let mut acc = [0.0; ROW_BLOCK];
+            for (a_k, &xk) in a.chunks_exact(m).zip(x) {
+                let a_k: &[f64; ROW_BLOCK] =
+                    a_k[first..first + ROW_BLOCK].try_into().expect("a block");
+                for (s, &aik) in acc.iter_mut().zip(a_k) {
+                    *s += aik * xk;
+                }
+            }
+            sink(&acc);
+        }
+        if full < m {
+            let rest = &mut [0.0; ROW_BLOCK][..m - full];
+            for (a_k, &xk) in a.chunks_exact(m).zip(x) {
+                for (s, &aik) in rest.iter_mut().zip(&a_k[full..]) {
+                    *s += aik * xk;
+                }
+            }
+            sink(rest);
+        }
     }
     twin! {
         Rows;
         /// The f64 slack bᵢ − aᵢ·x of every row at x (given by its leading parts) and a bound of
-        /// its error.
-        fn slacks_f64(&self, x: &[Dd]) -> Vec<(f64, f64)> = slacks_f64_portable;
+        /// its error, written over `out` (a spare buffer, returned).
+        fn slacks_f64(&self, x: &[Dd], out: Vec<(f64, f64)>) -> Vec<(f64, f64)> = slacks_f64_portable;
     }
     #[inline(always)]
-    fn slacks_f64_portable(&self, x: &[Dd]) -> Vec<(f64, f64)> {
+    fn slacks_f64_portable(&self, x: &[Dd], mut out: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
         let xf = DMatrix::from_iterator(self.q, 1, x.iter().map(|v| v.hi));
-        let (ax, g) = self.products_portable(&xf);
-        let g = g[0];
-        ax.as_slice()
-            .iter()
-            .zip(&self.b)
-            .zip(&self.l1)
-            .map(|((ax, b), l1)| (b - ax, g * l1 + self.gamma * b.abs()))
-            .collect()
+        let g = xf.amax() * self.gamma;
+        out.clear();
+        out.reserve(self.len());
+        let mut i = 0;
+        self.row_sums(xf.as_slice(), |sums| {
+            for &ax in sums {
+                let b = self.b[i];
+                out.push((b - ax, g * self.l1[i] + self.gamma * b.abs()));
+                i += 1;
+            }
+        });
+        out
     }
     /// Row i at x, from its f64 slack s (error bound e) and, when that cannot decide, exactly.
     fn standing(&self, i: usize, x: &[Dd], s: f64, e: f64) -> Standing {
@@ -255,12 +273,18 @@ impl Rows {
     /// The active rows at x and the f64 slacks there (which the edges leaving x share), or
     /// None if x violates a row.
     fn active_if_feasible(&self, x: &[Dd]) -> Option<ActiveAndSlacks> {
-        self.active_if_feasible_on(x, &[])
+        self.active_if_feasible_on(x, &[], Vec::new())
     }
     /// [`Rows::active_if_feasible`] at a basic solution x of the rows `on` (sorted): those
-    /// are active by construction, so f64 not deciding them costs no exact slack.
-    fn active_if_feasible_on(&self, x: &[Dd], on: &[usize]) -> Option<ActiveAndSlacks> {
-        self.active_given(x, self.slacks_f64(x), on)
+    /// are active by construction, so f64 not deciding them costs no exact slack. `spare` is a
+    /// buffer for the slacks.
+    fn active_if_feasible_on(
+        &self,
+        x: &[Dd],
+        on: &[usize],
+        spare: Vec<(f64, f64)>,
+    ) -> Option<ActiveAndSlacks> {
+        self.active_given(x, self.slacks_f64(x, spare), on)
     }
     twin! {
         Rows;
@@ -331,7 +355,8 @@ impl Rows {
             along: &[f64],
             g: f64,
             t: Dd,
-            x: &[Dd]
+            x: &[Dd],
+            out: Vec<(f64, f64)>
         ) -> Vec<(f64, f64)> = slacks_moved_portable;
     }
     #[inline(always)]
@@ -342,22 +367,28 @@ impl Rows {
         g: f64,
         t: Dd,
         x: &[Dd],
+        mut out: Vec<(f64, f64)>,
     ) -> Vec<(f64, f64)> {
         let eps = f64::EPSILON;
         let tf = t.hi;
         let ta = tf.abs() * (1.0 + 2.0 * eps);
         let xmax = x.iter().fold(0.0_f64, |m, v| m.max(v.hi.abs()));
         let coords = 4.0 * eps * eps * (xmax + ta * g / self.gamma);
-        at_x.iter()
-            .zip(along)
-            .zip(&self.l1)
-            .map(|((&(s, e), &rd), &l1)| {
-                let sy = s - tf * rd;
-                let ey =
-                    e + ta * (g * l1 + 4.0 * eps * rd.abs()) + 3.0 * eps * sy.abs() + coords * l1;
-                (sy, ey)
-            })
-            .collect()
+        out.clear();
+        out.extend(
+            at_x.iter()
+                .zip(along)
+                .zip(&self.l1)
+                .map(|((&(s, e), &rd), &l1)| {
+                    let sy = s - tf * rd;
+                    let ey = e
+                        + ta * (g * l1 + 4.0 * eps * rd.abs())
+                        + 3.0 * eps * sy.abs()
+                        + coords * l1;
+                    (sy, ey)
+                }),
+        );
+        out
     }
     twin! {
         Rows;
@@ -517,16 +548,6 @@ impl LuDd {
     }
 }
 
-/// An edge leaving a vertex: q − 1 independent rows whose common line it lies on, and its
-/// exact direction when it is known, else an approximate one (f64) that orients it.
-struct Edge {
-    /// Sorted.
-    basis: Vec<usize>,
-    /// The approximate direction; only read when `exact` is None (and then not empty).
-    dir: Vec<f64>,
-    exact: Option<Vec<Dd>>,
-}
-
 /// Vertices in f64 (in the rows' coordinates) and, for each, the rows active at it.
 pub(super) type VerticesAndRows = (Vec<Vec<f64>>, Vec<Vec<usize>>);
 
@@ -669,267 +690,6 @@ fn free_direction(basis: &[Vec<f64>], q: usize, step: usize) -> Vec<f64> {
     r
 }
 
-/// The edges leaving a vertex with active rows `act`.
-fn edges_at(rows: &Rows, _y: &[Dd], act: &[usize]) -> Result<Vec<Edge>> {
-    let q = rows.q;
-    if act.len() == q {
-        let m: Vec<Dd> = act
-            .iter()
-            .flat_map(|&i| rows.row(i).iter().map(|&x| Dd::from(x)))
-            .collect();
-        if let Some(lu) = LuDd::new(m, q) {
-            let mut edges = Vec::with_capacity(q);
-            for j in 0..q {
-                let mut e = vec![Dd::ZERO; q];
-                e[j] = Dd::from(-1.0);
-                let Some(d) = lu.solve(e) else { continue };
-                edges.push(Edge {
-                    basis: act
-                        .iter()
-                        .enumerate()
-                        .filter(|&(k, _)| k != j)
-                        .map(|(_, &i)| i)
-                        .collect(),
-                    dir: Vec::new(),
-                    exact: Some(d),
-                });
-            }
-            if edges.len() == q {
-                return Ok(edges);
-            }
-        }
-    }
-    if q >= 2 && binomial(act.len(), q - 1) <= EXACT_CONE_SUBSETS {
-        return Ok(cone_edges_exact(rows, act));
-    }
-    cone_edges(rows, act)
-}
-
-/// A fresh double-double factorisation of a simple vertex's rows at least every this many
-/// vertices along a walk: the pivot update of the edge directions ([`pivot_edges`]) is exact
-/// up to double-double rounding, which a chain of updates would accumulate.
-const PIVOTS_PER_FACTORISATION: usize = 8;
-
-/// The edges at the simple vertex reached from a simple vertex along its edge `j`, stopped by
-/// row `k`: the simplex method's update of −B⁻¹'s columns when row k replaces the row that
-/// edge j left. With dᵢ the directions at the old vertex (aᵣ·dᵢ = −δᵣᵢ on its rows),
-/// dᵢ' = dᵢ − (a_k·dᵢ / a_k·d_j) d_j keeps aᵣ·dᵢ' = −δᵣᵢ on the new rows; the edge back along
-/// d_j becomes −d_j / a_k·d_j on edge j's rows. O(q²) double-double operations
-/// instead of a q × q factorisation and q solves. `alpha` is a_k·d_j (the ratio test has it).
-/// None when a_k·d_j is not positive (the row
-/// did not stop the move, so the rows are not what the walk assumed).
-fn pivot_edges(rows: &Rows, edges: &[Edge], j: usize, k: usize, alpha: Dd) -> Option<Vec<Edge>> {
-    let dj = edges[j].exact.as_ref()?;
-    if !alpha.gt(0.0) {
-        return None;
-    }
-    let mut out = Vec::with_capacity(edges.len());
-    // one division: the reciprocal's rounding (a few units of 2⁻¹⁰⁶) is the quotients'
-    let inv = Dd::from(1.0).div(alpha);
-    // the edge back (it leaves row k): −d_j / a_k·d_j on the rows of edge j. The walk skips
-    // it, but a complete set of q edges is what the next pivot starts from
-    let back: Vec<Dd> = dj.iter().map(|&b| -(b * inv)).collect();
-    out.push(Edge {
-        basis: edges[j].basis.clone(),
-        dir: Vec::new(),
-        exact: Some(back),
-    });
-    for (i, e) in edges.iter().enumerate() {
-        if i == j {
-            continue;
-        }
-        let di = e.exact.as_ref()?;
-        let f = rows.dot(k, di) * inv;
-        let d: Vec<Dd> = di.iter().zip(dj).map(|(&a, &b)| a - f * b).collect();
-        // the edge keeps the rows of the old one except the row edge j left, plus k
-        let left = edges[i]
-            .basis
-            .iter()
-            .copied()
-            .find(|r| !edges[j].basis.contains(r));
-        let mut basis: Vec<usize> = e
-            .basis
-            .iter()
-            .copied()
-            .filter(|&r| Some(r) != left)
-            .collect();
-        let at = basis.partition_point(|&r| r < k);
-        basis.insert(at, k);
-        if basis.len() != rows.q - 1 {
-            return None;
-        }
-        out.push(Edge {
-            basis,
-            dir: Vec::new(),
-            exact: Some(d),
-        });
-    }
-    Some(out)
-}
-
-/// The extreme rays of {d : aᵢ·d ≤ 0, i ∈ act} by brute force over the (q − 1)-subsets of
-/// the active rows, each ray exact: the null direction of the subset, kept when every other
-/// active row has aᵢ·d ≤ 0 (or ≥ 0, for −d) to double-double accuracy.
-fn cone_edges_exact(rows: &Rows, act: &[usize]) -> Vec<Edge> {
-    let q = rows.q;
-    let mut edges: Vec<Edge> = Vec::new();
-    let mut subset: Vec<usize> = (0..q - 1).collect();
-    loop {
-        let basis: Vec<usize> = subset.iter().map(|&k| act[k]).collect();
-        if independent_subset(rows, &basis, q - 1).len() == q - 1 {
-            let span: Vec<Vec<f64>> = {
-                let mut b: Vec<Vec<f64>> = Vec::new();
-                for &i in &basis {
-                    let mut r: Vec<f64> = rows.row(i).iter().map(|x| x / rows.norm[i]).collect();
-                    orthogonalise(&mut r, &b);
-                    let nr = norm(&r);
-                    r.iter_mut().for_each(|x| *x /= nr);
-                    b.push(r);
-                }
-                b
-            };
-            let g = free_direction(&span, q, 0);
-            let mut unit = vec![Dd::ZERO; q];
-            unit[q - 1] = Dd::from(1.0);
-            if let Some(d) = rows.solve(&basis, &[&g], &unit) {
-                let dn = norm(&d.iter().map(|x| x.hi).collect::<Vec<_>>());
-                let (mut pos, mut neg) = (true, true);
-                for &i in act.iter().filter(|i| !basis.contains(i)) {
-                    let rd = rows.dot(i, &d);
-                    let tiny = PARALLEL_DD * rows.norm[i] * dn;
-                    pos &= !rd.gt(tiny);
-                    neg &= !rd.lt(-tiny);
-                }
-                for (ok, sign) in [(pos, 1.0), (neg, -1.0)] {
-                    if !ok || (pos && neg) {
-                        continue;
-                    }
-                    let dd: Vec<Dd> = d.iter().map(|x| x.mul_f64(sign)).collect();
-                    let dir: Vec<f64> = dd.iter().map(|x| x.hi / dn).collect();
-                    let seen = edges
-                        .iter()
-                        .any(|e| e.dir.iter().zip(&dir).all(|(a, b)| (a - b).abs() <= 1e-12));
-                    if !seen {
-                        edges.push(Edge {
-                            basis: basis.clone(),
-                            dir,
-                            exact: Some(dd),
-                        });
-                    }
-                }
-            }
-        }
-        // next subset in lexicographic order
-        let k = act.len();
-        let mut i = q - 1;
-        loop {
-            if i == 0 {
-                return edges;
-            }
-            i -= 1;
-            if subset[i] < k - (q - 1) + i {
-                subset[i] += 1;
-                for j in i + 1..q - 1 {
-                    subset[j] = subset[j - 1] + 1;
-                }
-                break;
-            }
-        }
-    }
-}
-
-/// The number of (q − 1)-subsets below which a degenerate cone is enumerated exactly.
-const EXACT_CONE_SUBSETS: u64 = 4096;
-
-fn binomial(n: usize, k: usize) -> u64 {
-    let mut c: u64 = 1;
-    for i in 0..k as u64 {
-        c = c.saturating_mul(n as u64 - i) / (i + 1);
-    }
-    c
-}
-
-/// The extreme rays of {d : aᵢ·d ≤ 0, i ∈ act}, as the vertices of its section by g·d = −1.
-fn cone_edges(rows: &Rows, act: &[usize]) -> Result<Vec<Edge>> {
-    let q = rows.q;
-    if q == 1 {
-        // a point on the line: the rays are ±1 wherever a row does not forbid them
-        return Ok([1.0, -1.0]
-            .into_iter()
-            .filter(|s| act.iter().all(|&i| rows.row(i)[0] * s <= 0.0))
-            .map(|s| Edge {
-                basis: vec![],
-                dir: vec![s],
-                exact: Some(vec![Dd::from(s)]),
-            })
-            .collect());
-    }
-    let unit = DMatrix::from_fn(act.len(), q, |i, j| rows.row(act[i])[j] / rows.norm[act[i]]);
-    let mut g = DVector::zeros(q);
-    for i in 0..act.len() {
-        g += unit.row(i).transpose();
-    }
-    let ng = g.norm();
-    if ng <= 1e-12 {
-        return Err(PolytopeError::Numerical(
-            "the active rows at a vertex sum to zero (the cone is not pointed)".into(),
-        ));
-    }
-    let section = HRep::with_equalities(
-        unit.clone(),
-        DVector::zeros(act.len()),
-        DMatrix::from_fn(1, q, |_, j| g[j] / ng),
-        DVector::from_element(1, -1.0),
-    )?;
-    let rays = canonical_inner(&section, true, None)?;
-    let mut edges = Vec::with_capacity(rays.vertices.ncols());
-    for col in rays.vertices.column_iter() {
-        let nd = col.norm();
-        if nd == 0.0 {
-            continue;
-        }
-        let d: Vec<f64> = col.iter().map(|x| x / nd).collect();
-        let tight: Vec<usize> = (0..act.len())
-            .filter(|&k| {
-                unit.row(k)
-                    .iter()
-                    .zip(&d)
-                    .map(|(a, b)| a * b)
-                    .sum::<f64>()
-                    .abs()
-                    <= RAY_TIGHT
-            })
-            .map(|k| act[k])
-            .collect();
-        let basis = independent_subset(rows, &tight, q - 1);
-        if basis.len() == q - 1 {
-            edges.push(Edge {
-                basis,
-                dir: d,
-                exact: None,
-            });
-        }
-    }
-    Ok(edges)
-}
-
-/// The line {aᵢ·x = bᵢ, i ∈ basis} of an edge without an exact direction, exactly: its
-/// direction d and the point x0 on it with dir·x0 = dir·y; None if the rows lost their rank.
-fn edge_line(rows: &Rows, y: &[Dd], e: &Edge) -> Option<(Vec<Dd>, Vec<Dd>)> {
-    let q = rows.q;
-    let mut unit = vec![Dd::ZERO; q];
-    unit[q - 1] = Dd::from(1.0);
-    let d = rows.solve(&e.basis, &[&e.dir], &unit)?;
-    let mut rhs: Vec<Dd> = e.basis.iter().map(|&i| Dd::from(rows.b[i])).collect();
-    let mut dy = Dd::ZERO;
-    for (a, b) in e.dir.iter().zip(y) {
-        dy += b.mul_f64(*a);
-    }
-    rhs.push(dy);
-    let x0 = rows.solve(&e.basis, &[&e.dir], &rhs)?;
-    Some((x0, d))
-}
-
 /// x0 + t·d.
 fn along_line(x0: &[Dd], d: &[Dd], t: Dd) -> Vec<Dd> {
     x0.iter().zip(d).map(|(&x, &di)| x + t * di).collect()
@@ -995,8 +755,12 @@ fn first_hit(
 /// The row that stops x0 + t·d first (t ≥ 0) and that t, decided exactly ([`first_hit`] on
 /// the f64 slacks at x0 and the f64 products A·d).
 fn ratio_test(rows: &Rows, x0: &[Dd], d: &[Dd], skip: &[usize]) -> Option<(usize, Dd)> {
-    let slacks = rows.slacks_f64(x0);
-    let (along, g) = rows.products(&DMatrix::from_iterator(rows.q, 1, d.iter().map(|v| v.hi)));
+    let slacks = rows.slacks_f64(x0, Vec::new());
+    let mut along = Vec::new();
+    let g = rows.products(
+        &DMatrix::from_iterator(rows.q, 1, d.iter().map(|v| v.hi)),
+        &mut along,
+    );
     let exact = |i| (rows.slack(i, x0), rows.dot(i, d));
     let hit = first_hit(
         rows,
@@ -1105,22 +869,24 @@ mod tests {
         let b: Vec<f64> = (0..m).map(|i| 1.0 + (i as f64 * 0.37).cos()).collect();
         let rows = Rows::new(a, b, q, 1.0);
         let v = DMatrix::from_fn(q, 3, |i, j| ((i * 3 + j) as f64 * 1.9).cos());
-        let (p, g) = rows.products(&v);
-        let (pp, gp) = rows.products_portable(&v);
+        let (mut p, mut pp) = (Vec::new(), Vec::new());
+        let g = rows.products(&v, &mut p);
+        let gp = rows.products_portable(&v, &mut pp);
+        assert_eq!(p.len(), m * 3);
         assert!(p
             .iter()
             .zip(pp.iter())
             .all(|(x, y)| x.to_bits() == y.to_bits()));
         assert_eq!(g, gp);
         let x: Vec<Dd> = (0..q).map(|j| Dd::from(0.1 * j as f64)).collect();
-        let s = rows.slacks_f64(&x);
-        assert_eq!(s, rows.slacks_f64_portable(&x));
+        let s = rows.slacks_f64(&x, Vec::new());
+        assert_eq!(s, rows.slacks_f64_portable(&x, Vec::new()));
         // a long step, so the moved slacks' bound is mostly the step's error, not x's
         let t = Dd::from(1000.0).div(Dd::from(3.0));
-        let along = &p.as_slice()[..m];
+        let along = &p[..m];
         assert_eq!(
-            rows.slacks_moved(&s, along, g[0], t, &x),
-            rows.slacks_moved_portable(&s, along, g[0], t, &x)
+            rows.slacks_moved(&s, along, g[0], t, &x, Vec::new()),
+            rows.slacks_moved_portable(&s, along, g[0], t, &x, vec![(1.0, 1.0); 3])
         );
         let (mut c1, mut c2) = (Vec::new(), Vec::new());
         rows.stopping_rows(along, g[0], &s, &[], &mut c1);
@@ -1131,7 +897,7 @@ mod tests {
         // the slacks moved to y = x + t·d
         let d: Vec<Dd> = v.column(0).iter().map(|&x| Dd::from(x)).collect();
         let y: Vec<Dd> = x.iter().zip(&d).map(|(&a, &b)| a + t * b).collect();
-        let moved = rows.slacks_moved(&s, along, g[0], t, &x);
+        let moved = rows.slacks_moved(&s, along, g[0], t, &x, Vec::new());
         for i in 0..m {
             let ad = rows.dot(i, &d);
             assert!(

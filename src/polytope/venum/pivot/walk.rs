@@ -30,7 +30,7 @@ struct Leaving {
     /// Whether the slacks of the vertices found are to be kept (dropped by the walker
     /// otherwise, not by the serial commit).
     keep_slacks: bool,
-    inherited: Option<(Vec<Edge>, usize)>,
+    inherited: Option<(Edges, usize)>,
     back: Option<Vec<usize>>,
     slacks: Option<Vec<(f64, f64)>>,
 }
@@ -40,7 +40,7 @@ struct Found {
     y: Vec<Dd>,
     act: Vec<usize>,
     slacks: Option<Vec<(f64, f64)>>,
-    pivoted: Option<(Vec<Edge>, usize)>,
+    pivoted: Option<(Edges, usize)>,
     came_by: Vec<usize>,
 }
 
@@ -69,6 +69,26 @@ impl Overlay {
 struct Scratch {
     cands: Vec<(usize, bool)>,
     key: Vec<usize>,
+    /// A·d for the edges walked from a vertex.
+    along: Vec<f64>,
+    /// Slack vectors no longer needed, for the next vertex's: each is m pairs (3 KB for 200
+    /// rows), beyond the allocator's small-block caches, and one was made and dropped per
+    /// vertex found.
+    spare: Vec<Vec<(f64, f64)>>,
+}
+
+/// Spare slack vectors a walker keeps at most.
+const SPARE_SLACKS: usize = 8;
+
+impl Scratch {
+    fn spare(spare: &mut Vec<Vec<(f64, f64)>>) -> Vec<(f64, f64)> {
+        spare.pop().unwrap_or_default()
+    }
+    fn recycle(spare: &mut Vec<Vec<(f64, f64)>>, v: Vec<(f64, f64)>) {
+        if spare.len() < SPARE_SLACKS {
+            spare.push(v);
+        }
+    }
 }
 
 /// What the walk knows: the vertices found, their rows and the indices that recognise them.
@@ -122,7 +142,7 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
     // known vertex and is not walked again), and its edges when a pivot from the neighbour's
     // gave them (with the number of pivots since a fresh factorisation)
     let mut came_by: Vec<Option<Vec<usize>>> = vec![None];
-    let mut inherited: Vec<Option<(Vec<Edge>, usize)>> = vec![None];
+    let mut inherited: Vec<Option<(Edges, usize)>> = vec![None];
     // the f64 slacks computed when a vertex was found, kept for its own edges while the
     // queued ones fit in SLACK_BUDGET numbers
     let slack_limit = (SLACK_BUDGET / rows.len().max(1)).max(1);
@@ -246,19 +266,17 @@ fn walk_from(
     let vert = &known.verts[v];
     let (edges, age) = match inherited {
         Some(e) => e,
-        None => (edges_at(rows, vert, &known.active[v])?, 0),
+        None => (edges_at(rows, &known.active[v])?, 0),
     };
-    let simple = known.active[v].len() == rows.q
-        && edges.len() == rows.q
-        && edges.iter().all(|e| e.exact.is_some());
+    let simple = known.active[v].len() == rows.q && edges.len() == rows.q && edges.all_exact();
     // the edges to walk: all but the one back to the vertex this one was reached from and
     // those whose far end is known by its rows
     let walked: Vec<usize> = (0..edges.len())
-        .filter(|&j| back.as_deref() != Some(edges[j].basis.as_slice()))
+        .filter(|&j| back.as_deref() != Some(edges.basis(j)))
         .filter(|&j| {
             known
                 .ridges
-                .far_end(v, &edges[j].basis, &known.active)
+                .far_end(v, edges.basis(j), &known.active)
                 .is_none()
         })
         .filter(|&j| {
@@ -266,7 +284,7 @@ fn walk_from(
             local.acts.is_empty()
                 || local
                     .ridges
-                    .far_end(usize::MAX, &edges[j].basis, &local.acts)
+                    .far_end(usize::MAX, edges.basis(j), &local.acts)
                     .is_none()
         })
         .collect();
@@ -275,38 +293,42 @@ fn walk_from(
     let exact: Vec<usize> = walked
         .iter()
         .copied()
-        .filter(|&j| edges[j].exact.is_some())
+        .filter(|&j| edges.exact(j).is_some())
         .collect();
     let dirs = DMatrix::from_fn(rows.q, exact.len(), |i, c| {
-        edges[exact[c]].exact.as_ref().expect("exact")[i].hi
+        edges.exact(exact[c]).expect("exact")[i].hi
     });
-    let (along, along_err) = rows.products(&dirs);
+    let Scratch {
+        cands,
+        key,
+        along,
+        spare,
+    } = scratch;
+    let along_err = rows.products(&dirs, along);
+    let along = along.as_slice();
     let m = rows.len();
     if !exact.is_empty() && slack_at_v.is_none() {
-        slack_at_v = Some(rows.slacks_f64(vert));
+        slack_at_v = Some(rows.slacks_f64(vert, Scratch::spare(spare)));
     }
-    let Scratch { cands, key } = scratch;
     for j in walked {
-        let edge = &edges[j];
+        let basis = edges.basis(j);
         let col = exact.iter().position(|&c| c == j);
-        let (hit, line) = match (col, &edge.exact) {
+        let (hit, line) = match (col, edges.exact(j)) {
             (Some(c), Some(d)) => {
                 let sl = slack_at_v.as_deref().expect("the slacks at the vertex");
-                let along_d = &along.as_slice()[c * m..(c + 1) * m];
-                let Some(hit) =
-                    first_hit(rows, along_d, along_err[c], sl, &edge.basis, cands, |i| {
-                        (rows.slack(i, vert), rows.dot(i, d))
-                    })
-                else {
+                let along_d = &along[c * m..(c + 1) * m];
+                let Some(hit) = first_hit(rows, along_d, along_err[c], sl, basis, cands, |i| {
+                    (rows.slack(i, vert), rows.dot(i, d))
+                }) else {
                     return Err(PolytopeError::Unbounded);
                 };
                 (hit, None)
             }
             _ => {
-                let Some((x0, d)) = edge_line(rows, vert, edge) else {
+                let Some((x0, d)) = edge_line(rows, vert, &edges, j) else {
                     continue;
                 };
-                let Some((k, t)) = ratio_test(rows, &x0, &d, &edge.basis) else {
+                let Some((k, t)) = ratio_test(rows, &x0, &d, basis) else {
                     return Err(PolytopeError::Unbounded);
                 };
                 let hit = Hit {
@@ -322,7 +344,7 @@ fn walk_from(
         // work); otherwise the point x0 + t·d (double-double, within its rounding of the
         // exact vertex) finds it
         key.clear();
-        key.extend_from_slice(&edge.basis);
+        key.extend_from_slice(basis);
         let at = key.partition_point(|&r| r < hit.row);
         key.insert(at, hit.row);
         if known.by_rows.contains_key(key.as_slice())
@@ -333,7 +355,7 @@ fn walk_from(
         let (ahead, alpha, step) = match line {
             Some((x0, d, t)) => (along_line(&x0, &d, t), None, None),
             None => {
-                let d = edge.exact.as_ref().expect("an exact edge");
+                let d = edges.exact(j).expect("an exact edge");
                 let (t, rd) = hit.step(|i| (rows.slack(i, vert), rows.dot(i, d)));
                 (along_line(vert, d, t), Some(rd), col.map(|c| (c, t)))
             }
@@ -352,11 +374,17 @@ fn walk_from(
             (true, Some((c, t))) => {
                 // the slacks at the far end follow from those at v and A·d, O(m)
                 let sl = slack_at_v.as_deref().expect("the slacks at the vertex");
-                let along_d = &along.as_slice()[c * m..(c + 1) * m];
-                let moved = rows.slacks_moved(sl, along_d, along_err[c], t, vert);
-                rows.active_given(&ahead, moved, key)
-                    .filter(|(act, _)| act == key)
-                    .map(|(act, sl)| (ahead, act, sl))
+                let along_d = &along[c * m..(c + 1) * m];
+                let moved =
+                    rows.slacks_moved(sl, along_d, along_err[c], t, vert, Scratch::spare(spare));
+                match rows.active_given(&ahead, moved, key) {
+                    Some((act, sl)) if act == *key => Some((ahead, act, sl)),
+                    Some((_, sl)) => {
+                        Scratch::recycle(spare, sl);
+                        None
+                    }
+                    None => None,
+                }
             }
             _ => None,
         };
@@ -369,7 +397,8 @@ fn walk_from(
                 if known.index.find(&y, &known.verts).is_some() {
                     continue;
                 }
-                let Some((act, sl)) = rows.active_if_feasible_on(&y, key) else {
+                let Some((act, sl)) = rows.active_if_feasible_on(&y, key, Scratch::spare(spare))
+                else {
                     continue; // the edge's line leaves the set before it reaches y
                 };
                 let pivot = young && act == *key;
@@ -381,13 +410,22 @@ fn walk_from(
             .filter(|_| pivot)
             .and_then(|alpha| pivot_edges(rows, &edges, j, entering, alpha))
             .map(|e| (e, age + 1));
+        let slacks = if keep_slacks {
+            Some(y_slacks)
+        } else {
+            Scratch::recycle(spare, y_slacks);
+            None
+        };
         found.push(Found {
             y,
             act,
-            slacks: keep_slacks.then_some(y_slacks),
+            slacks,
             pivoted,
-            came_by: edge.basis.clone(),
+            came_by: basis.to_vec(),
         });
+    }
+    if let Some(sl) = slack_at_v {
+        Scratch::recycle(spare, sl);
     }
     Ok(())
 }
