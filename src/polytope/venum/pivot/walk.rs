@@ -15,8 +15,13 @@
 use super::*;
 
 /// Rows × q from which the walk takes its queued vertices in batches and walks each batch's
-/// edges in parallel: below it a vertex costs a few microseconds and the walk stays serial.
-const PARALLEL_WORK: usize = 4096;
+/// edges in parallel; below it the walk stays serial. Measured on two threads against the
+/// serial walk (`RAYON_NUM_THREADS=1`), rounded 6-D, 5-D and 4-D hulls of random points: 30
+/// points in 6-D (636 rows, 3816) 0.66 of the time, 20 points (1554) 0.80, 15 points (942)
+/// 0.89, 30 points in 5-D (990) 0.85, but 80 and 150 points in 4-D (676, 876) 0.98–1.16,
+/// where a vertex costs a few microseconds. (It was 4096, which left the 30-point 6-D hull
+/// serial and 1.17× Qhull.)
+const PARALLEL_WORK: usize = 1024;
 
 /// Vertices taken from the queue at once when the walk runs in parallel. Their edges are
 /// walked against what was known when the batch began, so an edge between two of them may be
