@@ -394,7 +394,7 @@ def main():
     args = ap.parse_args()
 
     if args.sweep:
-        names = sorted(SWEEP, key=lambda nm: SWEEP[nm][1]) + ["6d_60", "6d_120"]
+        names = sorted(list(SWEEP) + ["6d_60", "6d_120"], key=lambda nm: int(nm.split("_")[1]))
     else:
         names = args.cases.split(",") if args.cases else list(QUICK if args.quick else CASES)
     CASES.update(SWEEP)
