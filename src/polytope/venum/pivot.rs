@@ -56,8 +56,8 @@
 //!
 //! - *Memory.* A vertex's edges are stored flat ([`Edges`]), the products A·d go into one
 //!   buffer per walker, and the m slacks of a vertex walked are handed to the next vertex
-//!   found: per vertex, the allocations were a fifth of a rounded 4-D walk's instructions,
-//!   and the 6-D walks of 1513 rows take 0.85 of the time without them.
+//!   found: allocation was a fifth of a rounded 4-D conversion's instructions, and the 6-D
+//!   walk of 1513 rows takes 0.85 of the time without those allocations.
 //!
 //! - *Batches.* On large inputs the queued vertices are walked in parallel, in batches whose
 //!   new vertices a serial commit names in queue order, so the answer is the serial walk's
