@@ -352,8 +352,8 @@ fn pivot_fallback(
             let cx: Vec<f64> = c.iter().map(|x| x * scale).collect();
             let (v, act) = super::pivot::pivot_vertices(&walk_rows, &cx)?;
             let v = v
-                .into_iter()
-                .map(|x| DVector::from_iterator(q, x.into_iter().map(|xi| xi / scale)))
+                .chunks_exact(q)
+                .map(|x| DVector::from_iterator(q, x.iter().map(|xi| xi / scale)))
                 .collect::<Vec<_>>();
             (v, act)
         }
@@ -362,16 +362,23 @@ fn pivot_fallback(
             let b: Vec<f64> = urows.iter().map(|(_, rhs)| *rhs).collect();
             let walk_rows = super::pivot::Rows::new(a, b, q, 1.0);
             let (v, act) = super::pivot::pivot_vertices(&walk_rows, c.as_slice())?;
-            (v.into_iter().map(DVector::from_vec).collect(), act)
+            (
+                v.chunks_exact(q).map(DVector::from_column_slice).collect(),
+                act,
+            )
         }
     };
     // vertices closer than the output's resolution are one; their rows are merged
     let keep = first_of_duplicates(&verts, DUP_TOL);
+    if keep.len() == verts.len() {
+        // none merged: the walk's rows (sorted, each once) are the incidence
+        return facets_from_incidence(&urows, uniq, verts, &active, q);
+    }
     let owner = nearest_kept(&verts, &keep, DUP_TOL);
-    let mut merged: Vec<Vec<usize>> = keep.iter().map(|&i| active[i].clone()).collect();
+    let mut merged: Vec<Vec<usize>> = keep.iter().map(|&i| active.of(i).to_vec()).collect();
     for i in 0..verts.len() {
         if keep[owner[i]] != i {
-            merged[owner[i]].extend_from_slice(&active[i]);
+            merged[owner[i]].extend_from_slice(active.of(i));
         }
     }
     for m in &mut merged {
@@ -382,45 +389,6 @@ fn pivot_fallback(
     let mut incidence = Incidence::with_capacity(merged.len(), merged.len() * q);
     merged.iter().for_each(|m| incidence.push(m));
     facets_from_incidence(&urows, uniq, verts, &incidence, q)
-}
-
-/// The rows active at each vertex, all in one array (vertex v's are
-/// `rows[starts[v]..starts[v + 1]]`): one vector per vertex was a third of the polar path's
-/// allocations.
-pub(super) struct Incidence {
-    rows: Vec<usize>,
-    starts: Vec<usize>,
-}
-
-impl Incidence {
-    fn with_capacity(vertices: usize, rows: usize) -> Self {
-        let mut starts = Vec::with_capacity(vertices + 1);
-        starts.push(0);
-        Self {
-            rows: Vec::with_capacity(rows),
-            starts,
-        }
-    }
-
-    fn push(&mut self, active: &[usize]) {
-        self.rows.extend_from_slice(active);
-        self.starts.push(self.rows.len());
-    }
-
-    fn len(&self) -> usize {
-        self.starts.len() - 1
-    }
-
-    fn of(&self, v: usize) -> &[usize] {
-        &self.rows[self.starts[v]..self.starts[v + 1]]
-    }
-
-    /// The vertices `keep`, in that order.
-    fn kept(&self, keep: &[usize]) -> Self {
-        let mut out = Self::with_capacity(keep.len(), self.rows.len());
-        keep.iter().for_each(|&v| out.push(self.of(v)));
-        out
-    }
 }
 
 /// The rows whose vertices span a (q − 1)-flat are the facets; fewer than q + 1 of either is a
@@ -434,7 +402,7 @@ fn facets_from_incidence(
 ) -> Result<(Vec<usize>, Vec<DVector<f64>>)> {
     // the vertices on each row, all rows in one array (row r's are `on[start[r]..start[r + 1]]`)
     let mut start = vec![0usize; urows.len() + 1];
-    for &r in &active_of.rows {
+    for &r in active_of.all_rows() {
         start[r + 1] += 1;
     }
     for r in 0..urows.len() {

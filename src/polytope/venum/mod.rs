@@ -24,6 +24,7 @@ mod centre;
 mod dd;
 mod dual;
 mod implicit;
+mod incidence;
 mod pivot;
 mod rescale;
 mod residuals;
@@ -38,6 +39,7 @@ use super::lp::{solve, LpStatus};
 use super::tolerance::{FLAT_TOL, LP_TOL, MIN_SCALE};
 use dual::*;
 use implicit::*;
+use incidence::Incidence;
 use nalgebra::{DMatrix, DVector};
 use rescale::*;
 

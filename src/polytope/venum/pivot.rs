@@ -68,15 +68,17 @@
 
 use super::canonical_inner;
 use super::dd::Dd;
+use super::incidence::Incidence;
 use super::wide::twin;
 use crate::polytope::error::{PolytopeError, Result};
 use crate::polytope::hrep::HRep;
 use nalgebra::{DMatrix, DVector};
 use rustc_hash::{FxHashMap, FxHasher};
-use std::collections::{BTreeMap, VecDeque};
+use std::collections::VecDeque;
 use std::hash::Hasher;
 
 mod edges;
+mod known;
 mod walk;
 use edges::{edge_line, edges_at, pivot_edges, Edges, PIVOTS_PER_FACTORISATION};
 pub(super) use walk::pivot_vertices;
@@ -548,58 +550,9 @@ impl LuDd {
     }
 }
 
-/// Vertices in f64 (in the rows' coordinates) and, for each, the rows active at it.
-pub(super) type VerticesAndRows = (Vec<Vec<f64>>, Vec<Vec<usize>>);
-
-/// The simple vertices found, by the q − 1 rows of each edge at them. A line meets the set in
-/// one segment, whose ends are its only vertices, so a known vertex w ≠ v on all of an edge's
-/// rows is that edge's far end: the edge is not walked. Keys are hashes of the sorted rows;
-/// a collision is caught by checking w's rows, and only costs a walk.
-#[derive(Default)]
-struct Ridges {
-    ends: FxHashMap<u64, [u32; 2]>,
-}
-
-impl Ridges {
-    fn hash(rows: impl Iterator<Item = usize>) -> u64 {
-        let mut h = FxHasher::default();
-        for r in rows {
-            h.write_usize(r);
-        }
-        h.finish()
-    }
-    /// The ridges of a simple vertex `id` with sorted active rows `act`.
-    fn insert(&mut self, act: &[usize], id: usize) {
-        let Ok(id) = u32::try_from(id) else { return };
-        for p in 0..act.len() {
-            let key = Self::hash(
-                act.iter()
-                    .enumerate()
-                    .filter(|&(k, _)| k != p)
-                    .map(|(_, &r)| r),
-            );
-            let slot = self.ends.entry(key).or_insert([u32::MAX; 2]);
-            if let Some(free) = slot.iter_mut().find(|s| **s == u32::MAX) {
-                *free = id;
-            }
-        }
-    }
-    /// A known vertex other than v on all the rows `basis` (sorted).
-    fn far_end(&self, v: usize, basis: &[usize], active: &[Vec<usize>]) -> Option<usize> {
-        let ids = self.ends.get(&Self::hash(basis.iter().copied()))?;
-        ids.iter()
-            .filter(|&&w| w != u32::MAX) // an empty slot
-            .map(|&w| w as usize)
-            .filter(|&w| w != v)
-            .find(|&w| is_subset(basis, &active[w]))
-    }
-}
-
-/// Is the sorted `a` inside the sorted `b`?
-fn is_subset(a: &[usize], b: &[usize]) -> bool {
-    let mut it = b.iter();
-    a.iter().all(|x| it.any(|y| y == x))
-}
+/// Vertices in f64 (in the rows' coordinates, q numbers each, vertex after vertex) and, for
+/// each, the rows active at it.
+pub(super) type VerticesAndRows = (Vec<f64>, Incidence);
 
 /// The f64 slacks (two numbers per row) kept for queued vertices, at most this many numbers
 /// in all (128 MiB): a vertex whose slacks are not kept computes them again.
@@ -796,63 +749,6 @@ fn independent_subset(rows: &Rows, idx: &[usize], k: usize) -> Vec<usize> {
 
 fn norm(x: &[f64]) -> f64 {
     x.iter().map(|v| v * v).sum::<f64>().sqrt()
-}
-
-/// Found vertices, ordered by their projection on a generic direction: a lookup within the
-/// merge tolerance is a range query.
-struct VertexIndex {
-    u: Vec<f64>,
-    radius: f64,
-    map: BTreeMap<i64, Vec<usize>>,
-}
-
-impl VertexIndex {
-    fn new(q: usize, scale: f64) -> Self {
-        let u: Vec<f64> = (0..q)
-            .map(|j| (((j + 1) as f64) * std::f64::consts::SQRT_2).fract() + 0.5)
-            .collect();
-        let radius = PIVOT_MERGE_TOL * scale;
-        Self {
-            u,
-            radius,
-            map: BTreeMap::new(),
-        }
-    }
-    fn key(x: f64) -> i64 {
-        // the IEEE order as an integer order
-        let b = x.to_bits() as i64;
-        if b < 0 {
-            b ^ i64::MAX
-        } else {
-            b
-        }
-    }
-    fn proj(&self, y: &[Dd]) -> f64 {
-        self.u.iter().zip(y).map(|(a, b)| a * b.hi).sum()
-    }
-    fn insert(&mut self, y: &[Dd], id: usize) {
-        self.map
-            .entry(Self::key(self.proj(y)))
-            .or_default()
-            .push(id);
-    }
-    fn find(&self, y: &[Dd], verts: &[Vec<Dd>]) -> Option<usize> {
-        let p = self.proj(y);
-        // the f64 projection is rounded: widen the window by its rounding
-        let mag: f64 = self.u.iter().zip(y).map(|(a, b)| (a * b.hi).abs()).sum();
-        let r = self.radius * self.u.iter().sum::<f64>() + 8.0 * f64::EPSILON * mag;
-        let range = Self::key(p - r)..=Self::key(p + r);
-        self.map
-            .range(range)
-            .flat_map(|(_, ids)| ids)
-            .copied()
-            .find(|&id| {
-                verts[id].iter().zip(y).all(|(a, b)| {
-                    let diff = *a - *b;
-                    diff.hi.abs() <= self.radius
-                })
-            })
-    }
 }
 
 #[cfg(test)]

@@ -12,6 +12,7 @@
 //! from its first finder, as in the serial walk, so the answer is the same, bit for bit,
 //! whatever the number of threads.
 
+use super::known::{Known, Overlay};
 use super::*;
 
 /// Rows × q from which the walk takes its queued vertices in batches and walks each batch's
@@ -49,26 +50,6 @@ struct Found {
     came_by: Vec<usize>,
 }
 
-/// The simple vertices a chunk of a batch found itself, so that its later vertices do not walk
-/// to them again (ids index `acts`).
-#[derive(Default)]
-struct Overlay {
-    acts: Vec<Vec<usize>>,
-    by_rows: FxHashMap<Vec<usize>, usize>,
-    ridges: Ridges,
-}
-
-impl Overlay {
-    fn add(&mut self, found: &[Found], q: usize) {
-        for f in found.iter().filter(|f| f.act.len() == q) {
-            let id = self.acts.len();
-            self.by_rows.insert(f.act.clone(), id);
-            self.ridges.insert(&f.act, id);
-            self.acts.push(f.act.clone());
-        }
-    }
-}
-
 /// Buffers a walker reuses from vertex to vertex.
 #[derive(Default)]
 struct Scratch {
@@ -96,18 +77,6 @@ impl Scratch {
     }
 }
 
-/// What the walk knows: the vertices found, their rows and the indices that recognise them.
-struct Known {
-    index: VertexIndex,
-    verts: Vec<Vec<Dd>>,
-    active: Vec<Vec<usize>>,
-    /// Simple vertices by their active rows (sorted). The ridges keep the walk from known far
-    /// ends; these catch the rest, when a ridge shared by more than two vertices (a cluster
-    /// degenerate within the active tolerance) has kept only two of them.
-    by_rows: FxHashMap<Vec<usize>, usize>,
-    ridges: Ridges,
-}
-
 pub(in crate::polytope::venum) fn pivot_vertices(
     rows: &Rows,
     c: &[f64],
@@ -124,25 +93,12 @@ pub(in crate::polytope::venum) fn pivot_vertices(
 /// The walk from the interior point c, taking `batch` queued vertices per round.
 fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRows> {
     let start = first_vertex(rows, c)?;
-    let mut known = Known {
-        index: VertexIndex::new(rows.q, rows.scale),
-        verts: Vec::new(),
-        active: Vec::new(),
-        by_rows: FxHashMap::default(),
-        ridges: Ridges::default(),
-    };
+    let mut known = Known::new(rows.q, rows.scale);
     let mut queue = VecDeque::new();
     let (act, start_slacks) = rows
         .active_if_feasible(&start)
         .ok_or_else(|| PolytopeError::Numerical("the first vertex violates a row".into()))?;
-    known.index.insert(&start, 0);
-    if act.len() == rows.q {
-        known.by_rows.insert(act.clone(), 0);
-        known.ridges.insert(&act, 0);
-    }
-    known.active.push(act);
-    known.verts.push(start);
-    queue.push_back(0usize);
+    queue.push_back(known.insert(&start, &act));
     // per vertex: the sorted rows of the edge it was reached by (that edge leads back to a
     // known vertex and is not walked again), and its edges when a pivot from the neighbour's
     // gave them (with the number of pivots since a fresh factorisation)
@@ -174,7 +130,8 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
             });
         }
         found.clear();
-        if leaving.len() == 1 {
+        let serial = leaving.len() == 1;
+        if serial {
             let l = leaving.pop().expect("one vertex");
             walk_from(rows, &known, &empty, l, &mut scratch, &mut found)?;
         } else {
@@ -198,7 +155,7 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
                     for l in chunk {
                         let first = out.len();
                         walk_from(rows, known, &local, l, &mut scratch, &mut out)?;
-                        local.add(&out[first..], rows.q);
+                        local.add(out[first..].iter().map(|f| f.act.as_slice()), rows.q);
                     }
                     Ok(out)
                 })
@@ -208,15 +165,17 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
             }
         }
         // the commit, in queue order: a vertex already known (found earlier in this batch, or
-        // by its rows) is dropped
-        for f in found.drain(..) {
-            if f.act.len() == rows.q && known.by_rows.contains_key(&f.act) {
+        // by its rows) is dropped. A walk checked its finds against what was known when it
+        // began, so the first find of a serial round is new
+        for (n, f) in found.drain(..).enumerate() {
+            let checked = serial && n == 0;
+            if !checked && f.act.len() == rows.q && known.has_rows(&f.act) {
                 continue;
             }
-            if known.index.find(&f.y, &known.verts).is_some() {
+            if !checked && known.find(&f.y).is_some() {
                 continue;
             }
-            let id = known.verts.len();
+            let id = known.len();
             if id >= MAX_PIVOT_VERTICES {
                 return Err(PolytopeError::TooLarge {
                     what: "vertex enumeration".into(),
@@ -224,13 +183,7 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
                     limit: MAX_PIVOT_VERTICES,
                 });
             }
-            known.index.insert(&f.y, id);
-            if f.act.len() == rows.q {
-                known.by_rows.insert(f.act.clone(), id);
-                known.ridges.insert(&f.act, id);
-            }
-            known.active.push(f.act);
-            known.verts.push(f.y);
+            known.insert(&f.y, &f.act);
             came_by.push(Some(f.came_by));
             inherited.push(f.pivoted);
             match f.slacks.filter(|_| kept < slack_limit) {
@@ -243,12 +196,7 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
             queue.push_back(id);
         }
     }
-    let verts = known
-        .verts
-        .into_iter()
-        .map(|v| v.iter().map(|x| x.to_f64()).collect())
-        .collect();
-    Ok((verts, known.active))
+    Ok(known.into_vertices())
 }
 
 /// Appends to `found` the vertices that the edges of one queued vertex lead to and that were
@@ -268,29 +216,20 @@ fn walk_from(
         back,
         slacks: mut slack_at_v,
     } = leaving;
-    let vert = &known.verts[v];
+    let vert = known.vertex(v);
     let (edges, age) = match inherited {
         Some(e) => e,
-        None => (edges_at(rows, &known.active[v])?, 0),
+        None => (edges_at(rows, known.active(v))?, 0),
     };
-    let simple = known.active[v].len() == rows.q && edges.len() == rows.q && edges.all_exact();
+    let simple = known.active(v).len() == rows.q && edges.len() == rows.q && edges.all_exact();
     // the edges to walk: all but the one back to the vertex this one was reached from and
     // those whose far end is known by its rows
     let walked: Vec<usize> = (0..edges.len())
         .filter(|&j| back.as_deref() != Some(edges.basis(j)))
-        .filter(|&j| {
-            known
-                .ridges
-                .far_end(v, edges.basis(j), &known.active)
-                .is_none()
-        })
+        .filter(|&j| known.far_end(v, edges.basis(j)).is_none())
         .filter(|&j| {
             // (the serial walk's overlay is always empty: no hash to compute)
-            local.acts.is_empty()
-                || local
-                    .ridges
-                    .far_end(usize::MAX, edges.basis(j), &local.acts)
-                    .is_none()
+            local.is_empty() || local.far_end(edges.basis(j)).is_none()
         })
         .collect();
     // A·d for every exact direction walked, at once, before any ratio test: the rows are
@@ -352,9 +291,7 @@ fn walk_from(
         key.extend_from_slice(basis);
         let at = key.partition_point(|&r| r < hit.row);
         key.insert(at, hit.row);
-        if known.by_rows.contains_key(key.as_slice())
-            || (!local.acts.is_empty() && local.by_rows.contains_key(key.as_slice()))
-        {
+        if known.has_rows(key) || (!local.is_empty() && local.has_rows(key)) {
             continue;
         }
         let (ahead, alpha, step) = match line {
@@ -365,7 +302,7 @@ fn walk_from(
                 (along_line(vert, d, t), Some(rd), col.map(|c| (c, t)))
             }
         };
-        if known.index.find(&ahead, &known.verts).is_some() {
+        if known.find(&ahead).is_some() {
             continue;
         }
         let entering = hit.row;
@@ -399,13 +336,18 @@ fn walk_from(
                 let Some(y) = rows.basic_solution(key) else {
                     continue;
                 };
-                if known.index.find(&y, &known.verts).is_some() {
+                if known.find(&y).is_some() {
                     continue;
                 }
                 let Some((act, sl)) = rows.active_if_feasible_on(&y, key, Scratch::spare(spare))
                 else {
                     continue; // the edge's line leaves the set before it reaches y
                 };
+                if act.len() == rows.q && act != *key && known.has_rows(&act) {
+                    // (the commit trusts a serial round's first find to be new)
+                    Scratch::recycle(spare, sl);
+                    continue;
+                }
                 let pivot = young && act == *key;
                 (y, act, sl, pivot)
             }
@@ -490,12 +432,13 @@ mod tests {
         ] {
             let (rows, c) = fixture(name);
             let (verts, active) = walk_in_batches(&rows, &c, 1).expect("the serial walk");
-            assert!(verts.len() > 100, "{name}: {} vertices", verts.len());
+            assert!(active.len() > 100, "{name}: {} vertices", active.len());
+            assert_eq!(verts.len(), active.len() * rows.q, "{name}");
             for batch in [7, BATCH] {
                 let (v2, a2) = walk_in_batches(&rows, &c, batch).expect("the batched walk");
                 assert_eq!(verts.len(), v2.len(), "{name}, batch {batch}");
                 assert_eq!(active, a2, "{name}, batch {batch}");
-                for (x, y) in verts.iter().zip(&v2) {
+                for (x, y) in verts.chunks_exact(rows.q).zip(v2.chunks_exact(rows.q)) {
                     let same = x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits());
                     assert!(same, "{name}, batch {batch}: {x:?} against {y:?}");
                 }

@@ -1,0 +1,249 @@
+//! What the walk knows: the vertices found, stored flat, and the three indices that recognise
+//! a vertex found again: by the rows of an edge at it ([`Ridges`]), by its active rows
+//! ([`RowSet`]) and by its coordinates ([`VertexIndex`]).
+//!
+//! A rounded 6-D hull of 15 points has 11 334 exact vertices. Kept as a vector of coordinates,
+//! a vector of rows and an index entry each (three allocations a vertex, held to the end), they
+//! were freed at the end of the walk in about a tenth of the conversion's time; here they are
+//! a few arrays.
+
+use super::*;
+use crate::polytope::venum::incidence::Incidence;
+use std::collections::BTreeSet;
+
+/// The simple vertices found, by the q − 1 rows of each edge at them. A line meets the set in
+/// one segment, whose ends are its only vertices, so a known vertex w ≠ v on all of an edge's
+/// rows is that edge's far end: the edge is not walked. Keys are hashes of the sorted rows;
+/// a collision is caught by checking w's rows, and only costs a walk.
+#[derive(Default)]
+pub(super) struct Ridges {
+    ends: FxHashMap<u64, [u32; 2]>,
+}
+
+impl Ridges {
+    fn hash(rows: impl Iterator<Item = usize>) -> u64 {
+        let mut h = FxHasher::default();
+        for r in rows {
+            h.write_usize(r);
+        }
+        h.finish()
+    }
+    /// The ridges of a simple vertex `id` with sorted active rows `act`.
+    pub(super) fn insert(&mut self, act: &[usize], id: usize) {
+        let Ok(id) = u32::try_from(id) else { return };
+        for p in 0..act.len() {
+            let key = Self::hash(
+                act.iter()
+                    .enumerate()
+                    .filter(|&(k, _)| k != p)
+                    .map(|(_, &r)| r),
+            );
+            let slot = self.ends.entry(key).or_insert([u32::MAX; 2]);
+            if let Some(free) = slot.iter_mut().find(|s| **s == u32::MAX) {
+                *free = id;
+            }
+        }
+    }
+    /// A known vertex other than v on all the rows `basis` (sorted); `active` gives a
+    /// vertex's rows.
+    pub(super) fn far_end(&self, v: usize, basis: &[usize], active: &Incidence) -> Option<usize> {
+        let ids = self.ends.get(&Self::hash(basis.iter().copied()))?;
+        ids.iter()
+            .filter(|&&w| w != u32::MAX) // an empty slot
+            .map(|&w| w as usize)
+            .filter(|&w| w != v)
+            .find(|&w| is_subset(basis, active.of(w)))
+    }
+}
+
+/// Is the sorted `a` inside the sorted `b`?
+fn is_subset(a: &[usize], b: &[usize]) -> bool {
+    let mut it = b.iter();
+    a.iter().all(|x| it.any(|y| y == x))
+}
+
+/// The simple vertices' active rows (sorted), as a set: a hash of the rows names a vertex
+/// whose rows are compared, so no vector of rows is stored twice. Rows whose hash another
+/// vertex's rows already hold (a collision of 64-bit hashes) are kept in `spill`.
+#[derive(Default)]
+pub(super) struct RowSet {
+    first: FxHashMap<u64, u32>,
+    spill: rustc_hash::FxHashSet<Vec<usize>>,
+}
+
+impl RowSet {
+    /// Whether some vertex has exactly the rows `key`.
+    pub(super) fn contains(&self, key: &[usize], active: &Incidence) -> bool {
+        match self.first.get(&Ridges::hash(key.iter().copied())) {
+            None => false,
+            Some(&id) => active.of(id as usize) == key || self.spill.contains(key),
+        }
+    }
+    /// Adds vertex `id`'s rows `key` (already in `active`).
+    pub(super) fn insert(&mut self, key: &[usize], id: usize, active: &Incidence) {
+        let id = u32::try_from(id).expect("fewer vertices than MAX_PIVOT_VERTICES");
+        match self.first.entry(Ridges::hash(key.iter().copied())) {
+            std::collections::hash_map::Entry::Vacant(e) => {
+                e.insert(id);
+            }
+            std::collections::hash_map::Entry::Occupied(e) => {
+                if active.of(*e.get() as usize) != key {
+                    self.spill.insert(key.to_vec());
+                }
+            }
+        }
+    }
+}
+
+/// Found vertices, ordered by their projection on a generic direction: a lookup within the
+/// merge tolerance is a range query.
+pub(super) struct VertexIndex {
+    u: Vec<f64>,
+    radius: f64,
+    /// (the projection's bits as an ordered integer, the vertex)
+    map: BTreeSet<(i64, usize)>,
+}
+
+impl VertexIndex {
+    pub(super) fn new(q: usize, scale: f64) -> Self {
+        let u: Vec<f64> = (0..q)
+            .map(|j| (((j + 1) as f64) * std::f64::consts::SQRT_2).fract() + 0.5)
+            .collect();
+        let radius = PIVOT_MERGE_TOL * scale;
+        Self {
+            u,
+            radius,
+            map: BTreeSet::new(),
+        }
+    }
+    fn key(x: f64) -> i64 {
+        // the IEEE order as an integer order
+        let b = x.to_bits() as i64;
+        if b < 0 {
+            b ^ i64::MAX
+        } else {
+            b
+        }
+    }
+    fn proj(&self, y: &[Dd]) -> f64 {
+        self.u.iter().zip(y).map(|(a, b)| a * b.hi).sum()
+    }
+    pub(super) fn insert(&mut self, y: &[Dd], id: usize) {
+        self.map.insert((Self::key(self.proj(y)), id));
+    }
+    /// A vertex within the merge radius of y (∞-norm), the first by projection and then by
+    /// id; `vertex` gives a vertex's coordinates.
+    pub(super) fn find<'a>(&self, y: &[Dd], vertex: impl Fn(usize) -> &'a [Dd]) -> Option<usize> {
+        let p = self.proj(y);
+        // the f64 projection is rounded: widen the window by its rounding
+        let mag: f64 = self.u.iter().zip(y).map(|(a, b)| (a * b.hi).abs()).sum();
+        let r = self.radius * self.u.iter().sum::<f64>() + 8.0 * f64::EPSILON * mag;
+        let range = (Self::key(p - r), 0)..=(Self::key(p + r), usize::MAX);
+        self.map.range(range).map(|&(_, id)| id).find(|&id| {
+            vertex(id).iter().zip(y).all(|(a, b)| {
+                let diff = *a - *b;
+                diff.hi.abs() <= self.radius
+            })
+        })
+    }
+}
+
+/// The vertices found: coordinates (q double-double numbers each, vertex after vertex),
+/// active rows, and the indices.
+pub(super) struct Known {
+    q: usize,
+    coords: Vec<Dd>,
+    active: Incidence,
+    index: VertexIndex,
+    /// Simple vertices by their active rows. The ridges keep the walk from known far ends;
+    /// these catch the rest, when a ridge shared by more than two vertices (a cluster
+    /// degenerate within the active tolerance) has kept only two of them.
+    by_rows: RowSet,
+    ridges: Ridges,
+}
+
+impl Known {
+    pub(super) fn new(q: usize, scale: f64) -> Self {
+        Self {
+            q,
+            coords: Vec::new(),
+            active: Incidence::default(),
+            index: VertexIndex::new(q, scale),
+            by_rows: RowSet::default(),
+            ridges: Ridges::default(),
+        }
+    }
+    pub(super) fn len(&self) -> usize {
+        self.active.len()
+    }
+    /// Vertex v's coordinates.
+    pub(super) fn vertex(&self, v: usize) -> &[Dd] {
+        &self.coords[v * self.q..(v + 1) * self.q]
+    }
+    /// Vertex v's active rows, sorted.
+    pub(super) fn active(&self, v: usize) -> &[usize] {
+        self.active.of(v)
+    }
+    /// A known vertex within the merge tolerance of y.
+    pub(super) fn find(&self, y: &[Dd]) -> Option<usize> {
+        self.index.find(y, |w| self.vertex(w))
+    }
+    /// Whether a known simple vertex has exactly the rows `act` (sorted).
+    pub(super) fn has_rows(&self, act: &[usize]) -> bool {
+        self.by_rows.contains(act, &self.active)
+    }
+    /// A known simple vertex other than v on all the rows `basis` (sorted).
+    pub(super) fn far_end(&self, v: usize, basis: &[usize]) -> Option<usize> {
+        self.ridges.far_end(v, basis, &self.active)
+    }
+    /// Adds the vertex y with active rows `act` (sorted) and returns its id.
+    pub(super) fn insert(&mut self, y: &[Dd], act: &[usize]) -> usize {
+        let id = self.len();
+        self.coords.extend_from_slice(y);
+        self.active.push(act);
+        self.index.insert(y, id);
+        if act.len() == self.q {
+            self.by_rows.insert(act, id, &self.active);
+            self.ridges.insert(act, id);
+        }
+        id
+    }
+    /// The coordinates rounded to f64, and the active rows.
+    pub(super) fn into_vertices(self) -> (Vec<f64>, Incidence) {
+        let coords = self.coords.iter().map(|x| x.to_f64()).collect();
+        (coords, self.active)
+    }
+}
+
+/// The simple vertices a chunk of a batch found itself, so that its later vertices do not walk
+/// to them again (ids index `acts`).
+#[derive(Default)]
+pub(super) struct Overlay {
+    acts: Incidence,
+    by_rows: RowSet,
+    ridges: Ridges,
+}
+
+impl Overlay {
+    /// Adds the simple vertices among `found` (their sorted active rows).
+    pub(super) fn add<'a>(&mut self, found: impl Iterator<Item = &'a [usize]>, q: usize) {
+        for act in found.filter(|act| act.len() == q) {
+            let id = self.acts.len();
+            self.acts.push(act);
+            self.by_rows.insert(act, id, &self.acts);
+            self.ridges.insert(act, id);
+        }
+    }
+    /// Whether nothing was added (the serial walk's overlay: no hash to compute).
+    pub(super) fn is_empty(&self) -> bool {
+        self.acts.is_empty()
+    }
+    /// [`Known::has_rows`] among the vertices added.
+    pub(super) fn has_rows(&self, act: &[usize]) -> bool {
+        self.by_rows.contains(act, &self.acts)
+    }
+    /// [`Known::far_end`] among the vertices added (none is the vertex walked from).
+    pub(super) fn far_end(&self, basis: &[usize]) -> Option<usize> {
+        self.ridges.far_end(usize::MAX, basis, &self.acts)
+    }
+}
