@@ -9,7 +9,6 @@
 
 use super::*;
 use crate::polytope::venum::incidence::Incidence;
-use std::collections::BTreeSet;
 
 /// The simple vertices found, by the q − 1 rows of each edge at them. A line meets the set in
 /// one segment, whose ends are its only vertices, so a known vertex w ≠ v on all of an edge's
@@ -95,14 +94,25 @@ impl RowSet {
     }
 }
 
-/// Found vertices, ordered by their projection on a generic direction: a lookup within the
-/// merge tolerance is a range query.
+/// Found vertices, by their projection on a generic direction cut into buckets: a lookup
+/// within the merge tolerance reads the one or two buckets its window of projections meets.
+/// (An ordered map of the projections was a tree walk, a cache miss per level, at every
+/// insertion.) Each bucket is a chain through `next`, newest first.
 pub(super) struct VertexIndex {
     u: Vec<f64>,
     radius: f64,
-    /// (the projection's bits as an ordered integer, the vertex)
-    map: BTreeSet<(i64, usize)>,
+    /// The buckets' width: four times the window of a vertex of the set's size.
+    width: f64,
+    heads: FxHashMap<i64, u32>,
+    next: Vec<u32>,
 }
+
+/// The end of a bucket's chain.
+const NONE: u32 = u32::MAX;
+
+/// A lookup whose window meets more buckets than this (a vertex far beyond the set's scale)
+/// reads every vertex instead.
+const MAX_BUCKETS_READ: i64 = 64;
 
 impl VertexIndex {
     pub(super) fn new(q: usize, scale: f64) -> Self {
@@ -110,40 +120,60 @@ impl VertexIndex {
             .map(|j| (((j + 1) as f64) * std::f64::consts::SQRT_2).fract() + 0.5)
             .collect();
         let radius = PIVOT_MERGE_TOL * scale;
+        let sum_u: f64 = u.iter().sum();
+        let width = 4.0 * sum_u * scale * (PIVOT_MERGE_TOL + 8.0 * f64::EPSILON);
         Self {
             u,
             radius,
-            map: BTreeSet::new(),
+            width: if width.is_finite() && width > 0.0 {
+                width
+            } else {
+                1.0
+            },
+            heads: FxHashMap::default(),
+            next: Vec::new(),
         }
     }
-    fn key(x: f64) -> i64 {
-        // the IEEE order as an integer order
-        let b = x.to_bits() as i64;
-        if b < 0 {
-            b ^ i64::MAX
-        } else {
-            b
-        }
+    fn bucket(&self, p: f64) -> i64 {
+        // (a saturating conversion: the outermost buckets hold whatever lies beyond them)
+        (p / self.width).floor() as i64
     }
     fn proj(&self, y: &[Dd]) -> f64 {
         self.u.iter().zip(y).map(|(a, b)| a * b.hi).sum()
     }
+    /// Adds vertex `id`, the next one (ids are 0, 1, 2, … in order of insertion).
     pub(super) fn insert(&mut self, y: &[Dd], id: usize) {
-        self.map.insert((Self::key(self.proj(y)), id));
+        debug_assert_eq!(id, self.next.len());
+        let id = u32::try_from(id).expect("fewer vertices than MAX_PIVOT_VERTICES");
+        let head = self.heads.insert(self.bucket(self.proj(y)), id);
+        self.next.push(head.unwrap_or(NONE));
     }
-    /// A vertex within the merge radius of y (∞-norm), the first by projection and then by
-    /// id; `vertex` gives a vertex's coordinates.
-    pub(super) fn find<'a>(&self, y: &[Dd], vertex: impl Fn(usize) -> &'a [Dd]) -> Option<usize> {
-        let p = self.proj(y);
-        // the f64 projection is rounded: widen the window by its rounding
-        let mag: f64 = self.u.iter().zip(y).map(|(a, b)| (a * b.hi).abs()).sum();
-        let r = self.radius * self.u.iter().sum::<f64>() + 8.0 * f64::EPSILON * mag;
-        let range = (Self::key(p - r), 0)..=(Self::key(p + r), usize::MAX);
-        self.map.range(range).map(|&(_, id)| id).find(|&id| {
+    /// Whether a vertex lies within the merge radius of y (∞-norm); `vertex` gives a vertex's
+    /// coordinates.
+    pub(super) fn contains<'a>(&self, y: &[Dd], vertex: impl Fn(usize) -> &'a [Dd]) -> bool {
+        let near = |id: usize| {
             vertex(id).iter().zip(y).all(|(a, b)| {
                 let diff = *a - *b;
                 diff.hi.abs() <= self.radius
             })
+        };
+        let p = self.proj(y);
+        // the f64 projection is rounded: widen the window by its rounding
+        let mag: f64 = self.u.iter().zip(y).map(|(a, b)| (a * b.hi).abs()).sum();
+        let r = self.radius * self.u.iter().sum::<f64>() + 8.0 * f64::EPSILON * mag;
+        let (lo, hi) = (self.bucket(p - r), self.bucket(p + r));
+        if hi.saturating_sub(lo) > MAX_BUCKETS_READ {
+            return (0..self.next.len()).any(near);
+        }
+        (lo..=hi).any(|b| {
+            let mut id = self.heads.get(&b).copied().unwrap_or(NONE);
+            while id != NONE {
+                if near(id as usize) {
+                    return true;
+                }
+                id = self.next[id as usize];
+            }
+            false
         })
     }
 }
@@ -184,9 +214,9 @@ impl Known {
     pub(super) fn active(&self, v: usize) -> &[usize] {
         self.active.of(v)
     }
-    /// A known vertex within the merge tolerance of y.
-    pub(super) fn find(&self, y: &[Dd]) -> Option<usize> {
-        self.index.find(y, |w| self.vertex(w))
+    /// Whether a known vertex lies within the merge tolerance of y.
+    pub(super) fn knows(&self, y: &[Dd]) -> bool {
+        self.index.contains(y, |w| self.vertex(w))
     }
     /// Whether a known simple vertex has exactly the rows `act` (sorted).
     pub(super) fn has_rows(&self, act: &[usize]) -> bool {
@@ -245,5 +275,57 @@ impl Overlay {
     /// [`Known::far_end`] among the vertices added (none is the vertex walked from).
     pub(super) fn far_end(&self, basis: &[usize]) -> Option<usize> {
         self.ridges.far_end(usize::MAX, basis, &self.acts)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_index_finds_vertices_across_bucket_edges_and_far_beyond_the_scale() {
+        let (q, scale) = (3, 2.0);
+        let mut index = VertexIndex::new(q, scale);
+        let u = index.u.clone();
+        let sum_u: f64 = u.iter().sum();
+        let uu: f64 = u.iter().map(|x| x * x).sum();
+        // a point whose projection is p (along u / ‖u‖²), moved by `far` in every coordinate
+        let at = |p: f64, far: f64| -> Vec<Dd> {
+            u.iter().map(|&x| Dd::from(x * p / uu + far)).collect()
+        };
+        // just below a bucket's edge, just above another's, one far beyond the scale, and an
+        // ordinary point
+        let edge = 7.0 * index.width;
+        let points = [
+            at(edge - 1e-5 * index.width, 0.0),
+            at(edge + 4.0 * index.width + 1e-5 * index.width, 0.0),
+            at(0.0, 1e7 * scale),
+            at(0.3, 0.0),
+        ];
+        let mut stored: Vec<Vec<Dd>> = Vec::new();
+        for p in &points {
+            index.insert(p, stored.len());
+            stored.push(p.clone());
+        }
+        let vertex = |w: usize| stored[w].as_slice();
+        for p in &points {
+            assert!(index.contains(p, vertex));
+            // within the merge radius in every coordinate, either way: still found, though
+            // the projection may lie in the next bucket or the one before
+            for sign in [1.0, -1.0] {
+                let nudged: Vec<Dd> = p
+                    .iter()
+                    .map(|x| *x + Dd::from(sign * 0.9 * index.radius))
+                    .collect();
+                assert!(index.contains(&nudged, vertex), "{sign}");
+            }
+            let moved: Vec<Dd> = p
+                .iter()
+                .map(|x| *x + Dd::from(3.0 * index.radius))
+                .collect();
+            assert!(!index.contains(&moved, vertex));
+        }
+        assert!(sum_u > 0.0 && index.width > 0.0);
+        assert!(!index.contains(&at(100.0, 0.0), vertex));
     }
 }

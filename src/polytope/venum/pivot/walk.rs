@@ -172,7 +172,7 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
             if !checked && f.act.len() == rows.q && known.has_rows(&f.act) {
                 continue;
             }
-            if !checked && known.find(&f.y).is_some() {
+            if !checked && known.knows(&f.y) {
                 continue;
             }
             let id = known.len();
@@ -302,7 +302,7 @@ fn walk_from(
                 (along_line(vert, d, t), Some(rd), col.map(|c| (c, t)))
             }
         };
-        if known.find(&ahead).is_some() {
+        if known.knows(&ahead) {
             continue;
         }
         let entering = hit.row;
@@ -336,7 +336,7 @@ fn walk_from(
                 let Some(y) = rows.basic_solution(key) else {
                     continue;
                 };
-                if known.find(&y).is_some() {
+                if known.knows(&y) {
                     continue;
                 }
                 let Some((act, sl)) = rows.active_if_feasible_on(&y, key, Scratch::spare(spare))
