@@ -554,9 +554,14 @@ impl LuDd {
 /// each, the rows active at it.
 pub(super) type VerticesAndRows = (Vec<f64>, Incidence);
 
-/// The f64 slacks (two numbers per row) kept for queued vertices, at most this many numbers
-/// in all (128 MiB): a vertex whose slacks are not kept computes them again.
-const SLACK_BUDGET: usize = 1 << 23;
+/// The f64 slacks (a pair of numbers per row) kept for queued vertices, at most this many
+/// pairs in all (8 MiB): a vertex whose slacks are not kept computes them again (one product
+/// with the rows). It was 2²³ pairs (128 MiB). A fresh process pays a page fault per 4 KiB it
+/// first touches, and the 40-point 6-D rounded hull (1076 rows) touched 254 MiB in all, most of it
+/// slacks; at 2¹⁹ it touches half as much and converts in 0.82 of the time as a process (0.88 with
+/// 90 points, 0.98 with 15; pair by pair), while inside a warm process the time is the same
+/// (0.99–1.00; 2¹⁶ was 1.01–1.05 there).
+const SLACK_BUDGET: usize = 1 << 19;
 
 /// Ray shooting from the interior point: q moves, each exactly in the null space of the rows
 /// hit so far (a q × q double-double solve), each stopped by the exact first row hit, so the
