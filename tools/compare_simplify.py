@@ -31,9 +31,13 @@ repetitions):
             these rows (14 of 407 in 4-D): the quality columns show it.
   exact     `tubesynth poly convert IN -o OUT` (subprocess, so process start-up and file I/O are
             included); vertices = len(OUT["v"]).  --ours-timeout; --skip-exact.
+  in-process  the same conversion timed inside `examples/polytope_timing` (--timing-bin, default
+            target/release/examples/polytope_timing; `--reps` repetitions in one process, each from
+            the raw rows to the minimal H and V, median), like Qhull's call inside its child: no
+            start-up, parsing or output file.  Skipped when the binary is missing or with --skip-exact.
   simplify  `tubesynth poly convert --simplify TOL IN -o OUT` for TOL in --tols; the JSON line.
             A binary that does not know --simplify yet is reported ("unsupported").
-The binary is never built by this script (--bin, default target/release/tubesynth).
+The binaries are never built by this script (--bin, default target/release/tubesynth).
 
 Checks of every simplify output, outside the timing, against the script's own data:
   viol    max over output points and rounded rows of (a x - b), must be <= 1e-9 * scale
@@ -85,6 +89,7 @@ except ImportError:  # the cdd column becomes "n/a"
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 DEFAULT_BIN = os.path.join(ROOT, "target", "release", "tubesynth")
+DEFAULT_TIMING_BIN = os.path.join(ROOT, "target", "release", "examples", "polytope_timing")
 # name -> (dim, points, seed); seed 10 gives 3673 rows for the headline case (the issue: ~3650)
 CASES = {"6d_120": (6, 120, 10), "6d_60": (6, 60, 1), "5d_60": (5, 60, 2), "4d_40": (4, 40, 3)}
 # the 6-D sweep of docs/performance.md ("up to 120 points"), only with --cases or --sweep
@@ -280,6 +285,24 @@ def run_ours(binary, args, reps, max_s, timeout):
     return out
 
 
+def run_in_process(binary, c, inp_dir, reps, timeout):
+    """`polytope_timing` on the case's rows: the conversion timed inside the process (median of reps)."""
+    if not os.path.exists(binary):
+        return {"ok": False, "skipped": True, "error": f"binary missing: {binary}"}
+    inp = os.path.join(inp_dir, c["case"] + ".timing.json")
+    with open(inp, "w") as f:
+        json.dump({"case": c["case"], "op": "vertex_enum", "dim": c["dim"],
+                   "h": {"a": c["a"].tolist(), "b": c["b"].tolist()}}, f)
+    try:
+        r = subprocess.run([binary, inp, "--reps", str(reps)], capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return {"ok": False, "timeout": True, "error": f"timed out after {timeout:.0f} s"}
+    if r.returncode != 0:
+        return {"ok": False, "error": f"exit {r.returncode}: {(r.stderr or r.stdout).strip()[:200]}"}
+    line = json.loads(r.stdout.strip().splitlines()[-1])
+    return {"ok": True, "median_s": line["median_s"], "min_s": line["min_s"], "raw": line["n_vertices"], "reps": reps}
+
+
 def read_v(path):
     with open(path) as f:
         v = json.load(f).get("v")
@@ -342,8 +365,8 @@ def print_full(recs):
     for r in recs:
         head = [r["case"], str(r["dim"]), str(r["rows"]), str(r["hull_vertices"])]
         for key, label in (("qhull", "Qhull"), ("qhull_QJ", "Qhull"), ("qhull_Qt", "Qhull"), ("cdd", "cdd float"),
-                           ("exact", "ours exact")):
-            x = r[key]
+                           ("exact", "ours exact"), ("in_process", "ours exact, in-process")):
+            x = r.get(key)
             opts = x.get("options", "") if x else ""
             t.append(head + [label, opts, secs(x), g(x, "raw"), g(x, "dedup"), g(x, "viol", ".1e"), g(x, "dorig", ".1e"),
                              ratio(x, r["qhull"])])
@@ -381,6 +404,8 @@ def main():
     ap.add_argument("--max-rep-s", type=float, default=60.0, help="stop repeating after a run this long")
     ap.add_argument("--tols", default="1e-6,1e-4", help="comma-separated --simplify tolerances")
     ap.add_argument("--bin", default=DEFAULT_BIN, help="our tubesynth binary (never built here)")
+    ap.add_argument("--timing-bin", default=DEFAULT_TIMING_BIN,
+                    help="examples/polytope_timing, for the in-process time (never built here)")
     ap.add_argument("--no-build", action="store_true", help="accepted for symmetry; this script never builds")
     ap.add_argument("--skip-exact", action="store_true", help="do not run the exact `poly convert`")
     ap.add_argument("--no-cdd", action="store_true", help="skip pycddlib")
@@ -442,6 +467,8 @@ def main():
                     exact_v = read_v(out)
                     rec["exact"].update(raw=len(exact_v), dedup=cluster_count(exact_v, DEDUP_REL * c["scale"]),
                                         **quality(c, exact_v))
+                print("  ours exact, in-process ...", flush=True)
+                rec["in_process"] = run_in_process(args.timing_bin, c, wdir, reps, args.ours_timeout)
             # each original vertex's distance to P, bounded by its distance to conv(Qhull's / our exact points)
             # (both lie in P up to ~1e-14); 0 (the plain 1e-9 margin) when neither ran
             srcs = [np.array(r["dorig_each"]) for r in (rec["qhull"], rec["exact"]) if r and r.get("ok") and "dorig_each" in r]
@@ -458,8 +485,8 @@ def main():
                 if sr["ok"]:
                     sr["check"] = check_simplify(c, read_v(out), sr["line"], exact_v, args.check_exact_max, d_p)
                 rec["simplify"][tol] = sr
-            for who in ["qhull", "qhull_QJ", "qhull_Qt", "cdd", "exact"] + [f"simplify {t}" for t in tols]:
-                r = rec["simplify"][who.split()[1]] if who.startswith("simplify") else rec[who]
+            for who in ["qhull", "qhull_QJ", "qhull_Qt", "cdd", "exact", "in_process"] + [f"simplify {t}" for t in tols]:
+                r = rec["simplify"][who.split()[1]] if who.startswith("simplify") else rec.get(who)
                 if r is not None and not r.get("ok") and not r.get("skipped"):
                     print(f"    {who}: {r['error'][:300]}", flush=True)
             recs.append(rec)
@@ -468,8 +495,9 @@ def main():
             tmp.cleanup()
 
     print()
-    print(f"s = wall-clock seconds, median of the reps (1 for {HEADLINE}, else 3, unless --reps); ours runs as a process\n"
-          f"(start-up and file I/O included; `--version` alone takes {startup}); Qhull = HalfspaceIntersection given the\n"
+    print(f"s = wall-clock seconds, median of the reps (1 for {HEADLINE}, else 3, unless --reps); 'ours exact' runs as a\n"
+          f"process (start-up and file I/O included; `--version` alone takes {startup}), 'in-process' inside polytope_timing\n"
+          "(the conversion alone, as Qhull's call is timed); Qhull = HalfspaceIntersection given the\n"
           "Chebyshev centre, options as passed ('(default)': SciPy's, which adds Qx for dim > 4); V raw = points returned,\n"
           "V 1e-9 = their classes at max-norm distance 1e-9*scale (scale = max |coordinate| of the Gaussian points);\n"
           "viol/s = max (a x - b)/scale over the points and rounded rows; dorig/s = max distance/scale of the original hull\n"
