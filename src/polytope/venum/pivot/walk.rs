@@ -4,7 +4,7 @@
 //! Each queued vertex's edges are walked against what is known (`Known`): its far ends that
 //! are new are returned, not inserted, and a serial commit in queue order inserts them,
 //! dropping any found twice. A single vertex per round is the serial walk. On large inputs
-//! (rows × q at least [`PARALLEL_WORK`], and more than one rayon thread; `RAYON_NUM_THREADS`
+//! (rows × q² at least [`PARALLEL_WORK`], and more than one rayon thread; `RAYON_NUM_THREADS`
 //! sets their number) a round takes [`BATCH`] vertices, cuts them into one
 //! contiguous chunk per thread, and each chunk is walked in order, aware of its own finds
 //! (`Overlay`), so that only the chunks' finds of each other are walked twice (about 4 % more
@@ -15,14 +15,17 @@
 use super::known::{Known, Overlay};
 use super::*;
 
-/// Rows × q from which the walk takes its queued vertices in batches and walks each batch's
-/// edges in parallel; below it the walk stays serial. Measured on two threads against the
-/// serial walk (`RAYON_NUM_THREADS=1`), rounded 6-D, 5-D and 4-D hulls of random points: 30
-/// points in 6-D (636 rows, 3816) 0.66 of the time, 20 points (1554) 0.80, 15 points (942)
-/// 0.89, 30 points in 5-D (990) 0.85, but 80 and 150 points in 4-D (676, 876) 0.98–1.16,
-/// where a vertex costs a few microseconds. (It was 4096, which left the 30-point 6-D hull
-/// serial and 1.17× Qhull.)
-const PARALLEL_WORK: usize = 1024;
+/// Rows × q² from which the walk takes its queued vertices in batches and walks each batch's
+/// edges in parallel; below it the walk stays serial. A vertex's work grows with the rows (its
+/// passes over them) and with q² (its pivot and its products), and two threads pay only where
+/// a vertex costs several microseconds. Measured on two threads against the serial walk
+/// (`RAYON_NUM_THREADS=1`), rounded hulls of random points: in 6-D, 30 points (636 rows,
+/// rows × q² 22 896) 0.66 of the time, 20 points (259 rows) 0.80, 15 points (157 rows, 5652)
+/// 0.86 (0.96 as a process); 30 points in 5-D (198 rows, 4950) 0.85; but 80 and 150 points in
+/// 4-D (169 and 219 rows: 2704, 3504) 0.98–1.16, where a vertex costs a few microseconds.
+/// Every rounded fixture of `tools/compare_polytope.py` stays serial. (It was rows × q ≥ 1024,
+/// which left the 15-point 6-D hull serial, and before that 4096.)
+const PARALLEL_WORK: usize = 4096;
 
 /// Vertices taken from the queue at once when the walk runs in parallel. Their edges are
 /// walked against what was known when the batch began, so an edge between two of them may be
@@ -82,7 +85,8 @@ pub(in crate::polytope::venum) fn pivot_vertices(
     c: &[f64],
 ) -> Result<VerticesAndRows> {
     // (one thread gains nothing from batches, and would walk some edges twice)
-    let batch = if rows.len() * rows.q >= PARALLEL_WORK && rayon::current_num_threads() > 1 {
+    let work = rows.len() * rows.q * rows.q;
+    let batch = if work >= PARALLEL_WORK && rayon::current_num_threads() > 1 {
         BATCH
     } else {
         1
