@@ -318,10 +318,20 @@ impl Rows {
         {
             let first = block * ROW_BLOCK;
             let next_on = next.peek().is_some_and(|&&r| r < first + sl.len());
-            let all_inactive = sl
-                .iter()
-                .zip(tl)
-                .fold(true, |all, (&(s, e), &tol)| all & (s - e > tol));
+            let inactive = |&(s, e): &(f64, f64), &tol: &f64| s - e > tol;
+            // (a full block as arrays: one straight run of vector operations, no loop)
+            let all_inactive = match (
+                <&[(f64, f64); ROW_BLOCK]>::try_from(sl),
+                <&[f64; ROW_BLOCK]>::try_from(tl),
+            ) {
+                (Ok(sl), Ok(tl)) => {
+                    (0..ROW_BLOCK).fold(true, |all, k| all & inactive(&sl[k], &tl[k]))
+                }
+                _ => sl
+                    .iter()
+                    .zip(tl)
+                    .fold(true, |all, (v, t)| all & inactive(v, t)),
+            };
             if all_inactive && !next_on {
                 continue;
             }
