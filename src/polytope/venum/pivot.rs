@@ -244,13 +244,17 @@ impl Rows {
         let g = xf.amax() * self.gamma;
         out.clear();
         out.reserve(self.len());
-        let mut i = 0;
+        // a block's slacks appended at once from slices of its length (pushed one by one, with
+        // a capacity test each, this was 2.5 times the products' cost on 2753 rows)
         self.row_sums(xf.as_slice(), |sums| {
-            for &ax in sums {
-                let b = self.b[i];
-                out.push((b - ax, g * self.l1[i] + self.gamma * b.abs()));
-                i += 1;
-            }
+            let at = out.len();
+            let (b, l1) = (&self.b[at..at + sums.len()], &self.l1[at..at + sums.len()]);
+            out.extend(
+                sums.iter()
+                    .zip(b)
+                    .zip(l1)
+                    .map(|((&ax, &b), &l1)| (b - ax, g * l1 + self.gamma * b.abs())),
+            );
         });
         out
     }
