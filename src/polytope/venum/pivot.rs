@@ -42,7 +42,7 @@
 //! evaluated in double-double. The walk does one ratio test per vertex it finds, not one per
 //! edge end:
 //! - *Edges to known vertices are not walked.* A line meets the set in one segment, so a
-//!   known simple vertex on all q − 1 rows of an edge is its far end ([`Ridges`]). Without
+//!   known simple vertex on all q − 1 rows of an edge is its far end ([`known::Ridges`]). Without
 //!   this, four in five ratio tests of a rounded 6-D set only found a known vertex again.
 //! - *A walk that ends at a known vertex* is recognised by the rows that stop it, before any
 //!   double-double work.
@@ -57,7 +57,10 @@
 //! - *Memory.* A vertex's edges are stored flat ([`Edges`]), the products A·d go into one
 //!   buffer per walker, and the m slacks of a vertex walked are handed to the next vertex
 //!   found: allocation was a fifth of a rounded 4-D conversion's instructions, and the 6-D
-//!   walk of 1513 rows takes 0.85 of the time without those allocations.
+//!   walk of 1513 rows takes 0.85 of the time without those allocations. What the walk
+//!   knows (coordinates, active rows, and the indices that recognise a vertex found again) is
+//!   a few flat arrays ([`known`]), and the slacks kept for queued vertices are bounded by
+//!   [`SLACK_BUDGET`]: a fresh process pays a page fault for every page it first touches.
 //!
 //! - *Batches.* On large inputs the queued vertices are walked in parallel, in batches whose
 //!   new vertices a serial commit names in queue order, so the answer is the serial walk's
