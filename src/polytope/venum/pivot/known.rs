@@ -100,6 +100,8 @@ impl RowSet {
 /// insertion.) Each bucket is a chain through `next`, newest first.
 pub(super) struct VertexIndex {
     u: Vec<f64>,
+    /// Σ uⱼ, which scales the merge radius to a window of projections.
+    sum_u: f64,
     radius: f64,
     /// The buckets' width: four times the window of a vertex of the set's size.
     width: f64,
@@ -124,6 +126,7 @@ impl VertexIndex {
         let width = 4.0 * sum_u * scale * (PIVOT_MERGE_TOL + 8.0 * f64::EPSILON);
         Self {
             u,
+            sum_u,
             radius,
             width: if width.is_finite() && width > 0.0 {
                 width
@@ -160,7 +163,7 @@ impl VertexIndex {
         let p = self.proj(y);
         // the f64 projection is rounded: widen the window by its rounding
         let mag: f64 = self.u.iter().zip(y).map(|(a, b)| (a * b.hi).abs()).sum();
-        let r = self.radius * self.u.iter().sum::<f64>() + 8.0 * f64::EPSILON * mag;
+        let r = self.radius * self.sum_u + 8.0 * f64::EPSILON * mag;
         let (lo, hi) = (self.bucket(p - r), self.bucket(p + r));
         if hi.saturating_sub(lo) > MAX_BUCKETS_READ {
             return (0..self.next.len()).any(near);
@@ -281,6 +284,27 @@ impl Overlay {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_row_set_keeps_rows_whose_hash_another_vertex_holds() {
+        // vertex 0 has rows a; b's hash is made to name vertex 0 too, as a collision would
+        let (a, b, c) = (vec![1, 4, 7], vec![2, 5, 8], vec![3, 6, 9]);
+        let mut active = Incidence::default();
+        let mut set = RowSet::default();
+        active.push(&a);
+        set.insert(&a, 0, &active);
+        set.first.insert(Ridges::hash(b.iter().copied()), 0);
+        assert!(set.contains(&a, &active));
+        assert!(!set.contains(&b, &active), "b's slot names a's vertex");
+        active.push(&b);
+        set.insert(&b, 1, &active);
+        assert!(set.spill.contains(&b), "the colliding rows are spilled");
+        assert!(set.contains(&b, &active) && set.contains(&a, &active));
+        assert!(!set.contains(&c, &active));
+        // the same rows again change nothing
+        set.insert(&a, 0, &active);
+        assert_eq!(set.spill.len(), 1);
+    }
 
     #[test]
     fn the_index_finds_vertices_across_bucket_edges_and_far_beyond_the_scale() {
