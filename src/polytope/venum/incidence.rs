@@ -39,6 +39,12 @@ impl Incidence {
         self.starts.len() - 1
     }
 
+    /// No vertex, keeping the arrays' capacity.
+    pub(super) fn clear(&mut self) {
+        self.rows.clear();
+        self.starts.truncate(1);
+    }
+
     pub(super) fn is_empty(&self) -> bool {
         self.len() == 0
     }

@@ -267,6 +267,14 @@ impl Overlay {
             self.ridges.insert(act, id);
         }
     }
+    /// Nothing added, keeping the capacity: a walker's overlay serves batch after batch, and
+    /// one grown afresh for each batch rehashed its tables a dozen times per batch.
+    pub(super) fn clear(&mut self) {
+        self.acts.clear();
+        self.by_rows.first.clear();
+        self.by_rows.spill.clear();
+        self.ridges.ends.clear();
+    }
     /// Whether nothing was added (the serial walk's overlay: no hash to compute).
     pub(super) fn is_empty(&self) -> bool {
         self.acts.is_empty()

@@ -33,13 +33,17 @@ const PARALLEL_WORK: usize = 4096;
 /// constant, not the thread count, so the answer does not depend on the machine.
 const BATCH: usize = 256;
 
-/// A queued vertex's own state, taken out for its walk.
+/// A queued vertex and its own state, which it carries in the queue to its walk.
 struct Leaving {
     v: usize,
     /// Whether the slacks of the vertices found are to be kept (dropped by the walker
-    /// otherwise, not by the serial commit).
+    /// otherwise, not by the serial commit); set when the vertex leaves the queue.
     keep_slacks: bool,
+    /// Its edges, when a pivot from the neighbour's gave them, with the number of pivots
+    /// since a fresh factorisation.
     inherited: Option<(Edges, usize)>,
+    /// The sorted rows of the edge it was reached by: that edge leads back to a known vertex
+    /// and is not walked again.
     back: Option<Vec<usize>>,
     slacks: Option<Vec<(f64, f64)>>,
 }
@@ -102,36 +106,38 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
     let (act, start_slacks) = rows
         .active_if_feasible(&start)
         .ok_or_else(|| PolytopeError::Numerical("the first vertex violates a row".into()))?;
-    queue.push_back(known.insert(&start, &act));
-    // per vertex: the sorted rows of the edge it was reached by (that edge leads back to a
-    // known vertex and is not walked again), and its edges when a pivot from the neighbour's
-    // gave them (with the number of pivots since a fresh factorisation)
-    let mut came_by: Vec<Option<Vec<usize>>> = vec![None];
-    let mut inherited: Vec<Option<(Edges, usize)>> = vec![None];
+    // a queued vertex carries its own state (the edge it was reached by, its pivoted edges,
+    // its kept slacks): the queue's ring buffer is reused, where vectors indexed by vertex
+    // grew with every vertex found and were mostly empty
+    queue.push_back(Leaving {
+        v: known.insert(&start, &act),
+        keep_slacks: false,
+        inherited: None,
+        back: None,
+        slacks: Some(start_slacks),
+    });
     // the f64 slacks computed when a vertex was found, kept for its own edges while the
     // queued ones fit in SLACK_BUDGET numbers
     let slack_limit = (SLACK_BUDGET / rows.len().max(1)).max(1);
     let mut kept = 1usize;
-    let mut slacks: Vec<Option<Vec<(f64, f64)>>> = vec![Some(start_slacks)];
     let mut leaving: Vec<Leaving> = Vec::with_capacity(batch);
     let mut found: Vec<Found> = Vec::new();
     let mut scratch = Scratch::default();
     let empty = Overlay::default();
+    // one overlay and one scratch per thread, kept from batch to batch
+    let threads = rayon::current_num_threads().max(1);
+    let mut walkers: Vec<(Overlay, Scratch)> = (0..threads).map(|_| Default::default()).collect();
     while !queue.is_empty() {
         leaving.clear();
         while leaving.len() < batch {
-            let Some(v) = queue.pop_front() else { break };
-            let sl = slacks[v].take();
-            if sl.is_some() {
+            let Some(mut l) = queue.pop_front() else {
+                break;
+            };
+            if l.slacks.is_some() {
                 kept -= 1;
             }
-            leaving.push(Leaving {
-                v,
-                keep_slacks: kept < slack_limit,
-                inherited: inherited[v].take(),
-                back: came_by[v].take(),
-                slacks: sl,
-            });
+            l.keep_slacks = kept < slack_limit;
+            leaving.push(l);
         }
         found.clear();
         let serial = leaving.len() == 1;
@@ -142,7 +148,6 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
             // contiguous chunks, one per thread, each walked in order and aware of its own
             // finds: only the chunks' finds of each other are walked twice
             use rayon::prelude::*;
-            let threads = rayon::current_num_threads().max(1);
             let size = leaving.len().div_ceil(threads);
             let mut chunks: Vec<Vec<Leaving>> = Vec::with_capacity(threads);
             while !leaving.is_empty() {
@@ -152,13 +157,13 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
             let known = &known;
             let walked: Vec<Result<Vec<Found>>> = chunks
                 .into_par_iter()
-                .map(|chunk| {
-                    let mut local = Overlay::default();
-                    let mut scratch = Scratch::default();
+                .zip(walkers.par_iter_mut())
+                .map(|(chunk, (local, scratch))| {
+                    local.clear();
                     let mut out = Vec::with_capacity(chunk.len());
                     for l in chunk {
                         let first = out.len();
-                        walk_from(rows, known, &local, l, &mut scratch, &mut out)?;
+                        walk_from(rows, known, local, l, scratch, &mut out)?;
                         local.add(out[first..].iter().map(|f| f.act.as_slice()), rows.q);
                     }
                     Ok(out)
@@ -188,16 +193,17 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
                 });
             }
             known.insert(&f.y, &f.act);
-            came_by.push(Some(f.came_by));
-            inherited.push(f.pivoted);
-            match f.slacks.filter(|_| kept < slack_limit) {
-                Some(sl) => {
-                    kept += 1;
-                    slacks.push(Some(sl));
-                }
-                None => slacks.push(None),
+            let slacks = f.slacks.filter(|_| kept < slack_limit);
+            if slacks.is_some() {
+                kept += 1;
             }
-            queue.push_back(id);
+            queue.push_back(Leaving {
+                v: id,
+                keep_slacks: false,
+                inherited: f.pivoted,
+                back: Some(f.came_by),
+                slacks,
+            });
         }
     }
     Ok(known.into_vertices())
