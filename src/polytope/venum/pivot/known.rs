@@ -14,12 +14,27 @@ use crate::polytope::venum::incidence::Incidence;
 /// one segment, whose ends are its only vertices, so a known vertex w ≠ v on all of an edge's
 /// rows is that edge's far end: the edge is not walked. Keys are hashes of the sorted rows;
 /// a collision is caught by checking w's rows, and only costs a walk.
-#[derive(Default)]
+///
+/// The keys are split among shards by a bit of their hash, so that a batch's commit inserts
+/// its vertices' ridges (q hash-table insertions a vertex, most of them cache misses: about
+/// a third of the commit, which the walking threads wait for) one shard per thread. Each
+/// shard takes its keys in the order of the vertices, so the slots are those of one table.
 pub(super) struct Ridges {
-    ends: FxHashMap<u64, [u32; 2]>,
+    shards: Vec<FxHashMap<u64, [u32; 2]>>,
+}
+
+impl Default for Ridges {
+    fn default() -> Self {
+        Self::sharded(1)
+    }
 }
 
 impl Ridges {
+    pub(super) fn sharded(n: usize) -> Self {
+        Self {
+            shards: (0..n.max(1)).map(|_| FxHashMap::default()).collect(),
+        }
+    }
     fn hash(rows: impl Iterator<Item = usize>) -> u64 {
         let mut h = FxHasher::default();
         for r in rows {
@@ -27,26 +42,71 @@ impl Ridges {
         }
         h.finish()
     }
-    /// The ridges of a simple vertex `id` with sorted active rows `act`.
-    pub(super) fn insert(&mut self, act: &[usize], id: usize) {
-        let Ok(id) = u32::try_from(id) else { return };
-        for p in 0..act.len() {
-            let key = Self::hash(
+    /// The shard of a key among n: a bit of the hash the tables do not index by (they hash
+    /// the key again).
+    fn shard(key: u64, n: usize) -> usize {
+        if n == 1 {
+            0
+        } else {
+            ((key >> 32) as usize) % n
+        }
+    }
+    /// The keys of the ridges of a simple vertex with sorted active rows `act`.
+    fn keys(act: &[usize]) -> impl Iterator<Item = u64> + '_ {
+        (0..act.len()).map(move |p| {
+            Self::hash(
                 act.iter()
                     .enumerate()
                     .filter(|&(k, _)| k != p)
                     .map(|(_, &r)| r),
-            );
-            let slot = self.ends.entry(key).or_insert([u32::MAX; 2]);
-            if let Some(free) = slot.iter_mut().find(|s| **s == u32::MAX) {
-                *free = id;
-            }
+            )
+        })
+    }
+    fn put(map: &mut FxHashMap<u64, [u32; 2]>, key: u64, id: u32) {
+        let slot = map.entry(key).or_insert([u32::MAX; 2]);
+        if let Some(free) = slot.iter_mut().find(|s| **s == u32::MAX) {
+            *free = id;
         }
+    }
+    /// The ridges of a simple vertex `id` with sorted active rows `act`.
+    pub(super) fn insert(&mut self, act: &[usize], id: usize) {
+        let Ok(id) = u32::try_from(id) else { return };
+        let n = self.shards.len();
+        for key in Self::keys(act) {
+            Self::put(&mut self.shards[Self::shard(key, n)], key, id);
+        }
+    }
+    /// The ridges of the simple vertices (q rows active) among `ids`, in order, each shard on a
+    /// thread of its own.
+    pub(super) fn insert_all(&mut self, active: &Incidence, ids: std::ops::Range<usize>, q: usize) {
+        let n = self.shards.len();
+        if n == 1 {
+            for id in ids.filter(|&id| active.of(id).len() == q) {
+                self.insert(active.of(id), id);
+            }
+            return;
+        }
+        use rayon::prelude::*;
+        self.shards.par_iter_mut().enumerate().for_each(|(s, map)| {
+            for id in ids.clone().filter(|&id| active.of(id).len() == q) {
+                let Ok(id32) = u32::try_from(id) else { return };
+                for key in Self::keys(active.of(id)) {
+                    if Self::shard(key, n) == s {
+                        Self::put(map, key, id32);
+                    }
+                }
+            }
+        });
+    }
+    /// Empties every shard, keeping its capacity.
+    fn clear(&mut self) {
+        self.shards.iter_mut().for_each(|m| m.clear());
     }
     /// A known vertex other than v on all the rows `basis` (sorted); `active` gives a
     /// vertex's rows.
     pub(super) fn far_end(&self, v: usize, basis: &[usize], active: &Incidence) -> Option<usize> {
-        let ids = self.ends.get(&Self::hash(basis.iter().copied()))?;
+        let key = Self::hash(basis.iter().copied());
+        let ids = self.shards[Self::shard(key, self.shards.len())].get(&key)?;
         ids.iter()
             .filter(|&&w| w != u32::MAX) // an empty slot
             .map(|&w| w as usize)
@@ -196,14 +256,15 @@ pub(super) struct Known {
 }
 
 impl Known {
-    pub(super) fn new(q: usize, scale: f64) -> Self {
+    /// Nothing known yet, in q dimensions; the ridges in `shards` shards.
+    pub(super) fn new(q: usize, scale: f64, shards: usize) -> Self {
         Self {
             q,
             coords: Vec::new(),
             active: Incidence::default(),
             index: VertexIndex::new(q, scale),
             by_rows: RowSet::default(),
-            ridges: Ridges::default(),
+            ridges: Ridges::sharded(shards),
         }
     }
     pub(super) fn len(&self) -> usize {
@@ -229,7 +290,8 @@ impl Known {
     pub(super) fn far_end(&self, v: usize, basis: &[usize]) -> Option<usize> {
         self.ridges.far_end(v, basis, &self.active)
     }
-    /// Adds the vertex y with active rows `act` (sorted) and returns its id.
+    /// Adds the vertex y with active rows `act` (sorted) and returns its id. Its ridges wait
+    /// for [`Known::add_ridges`]: until then, [`Known::far_end`] does not see it.
     pub(super) fn insert(&mut self, y: &[Dd], act: &[usize]) -> usize {
         let id = self.len();
         self.coords.extend_from_slice(y);
@@ -237,9 +299,13 @@ impl Known {
         self.index.insert(y, id);
         if act.len() == self.q {
             self.by_rows.insert(act, id, &self.active);
-            self.ridges.insert(act, id);
         }
         id
+    }
+    /// Adds the ridges of the vertices from id `from` on.
+    pub(super) fn add_ridges(&mut self, from: usize) {
+        self.ridges
+            .insert_all(&self.active, from..self.len(), self.q);
     }
     /// The coordinates rounded to f64, and the active rows.
     pub(super) fn into_vertices(self) -> (Vec<f64>, Incidence) {
@@ -273,7 +339,7 @@ impl Overlay {
         self.acts.clear();
         self.by_rows.first.clear();
         self.by_rows.spill.clear();
-        self.ridges.ends.clear();
+        self.ridges.clear();
     }
     /// Whether nothing was added (the serial walk's overlay: no hash to compute).
     pub(super) fn is_empty(&self) -> bool {
@@ -312,6 +378,53 @@ mod tests {
         // the same rows again change nothing
         set.insert(&a, 0, &active);
         assert_eq!(set.spill.len(), 1);
+    }
+
+    #[test]
+    fn sharded_ridges_answer_as_one_table() {
+        // every 4-subset of 9 rows is a "vertex": each ridge (3 rows) is shared by 6, of
+        // which a slot keeps the first two, so the order of insertion shows in the answers
+        let q = 4;
+        let mut active = Incidence::default();
+        let mut subset = Vec::new();
+        for mask in 0u32..(1 << 9) {
+            if mask.count_ones() == 4 {
+                subset.clear();
+                subset.extend((0..9).filter(|r| mask & (1 << r) != 0));
+                active.push(&subset);
+            }
+        }
+        // and one degenerate vertex, which has no ridges
+        active.push(&[0, 1, 2, 3, 4]);
+        let n = active.len();
+        let mut one = Ridges::sharded(1);
+        for id in 0..n {
+            if active.of(id).len() == q {
+                one.insert(active.of(id), id);
+            }
+        }
+        for shards in [2, 3] {
+            let mut many = Ridges::sharded(shards);
+            many.insert_all(&active, 0..n / 2, q);
+            many.insert_all(&active, n / 2..n, q);
+            let used = many.shards.iter().filter(|m| !m.is_empty()).count();
+            assert_eq!(used, shards, "every shard holds keys");
+            let mut found = 0;
+            for v in 0..n {
+                let act = active.of(v);
+                for p in 0..act.len() {
+                    let basis: Vec<usize> =
+                        (0..act.len()).filter(|&k| k != p).map(|k| act[k]).collect();
+                    let (a, b) = (
+                        one.far_end(v, &basis, &active),
+                        many.far_end(v, &basis, &active),
+                    );
+                    assert_eq!(a, b, "{shards} shards, vertex {v}, ridge {basis:?}");
+                    found += usize::from(a.is_some());
+                }
+            }
+            assert!(found > n, "{found} far ends");
+        }
     }
 
     #[test]

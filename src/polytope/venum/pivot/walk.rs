@@ -101,7 +101,8 @@ pub(in crate::polytope::venum) fn pivot_vertices(
 /// The walk from the interior point c, taking `batch` queued vertices per round.
 fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRows> {
     let start = first_vertex(rows, c)?;
-    let mut known = Known::new(rows.q, rows.scale);
+    let threads = rayon::current_num_threads().max(1);
+    let mut known = Known::new(rows.q, rows.scale, if batch > 1 { threads } else { 1 });
     let mut queue = VecDeque::new();
     let (act, start_slacks) = rows
         .active_if_feasible(&start)
@@ -109,8 +110,10 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
     // a queued vertex carries its own state (the edge it was reached by, its pivoted edges,
     // its kept slacks): the queue's ring buffer is reused, where vectors indexed by vertex
     // grew with every vertex found and were mostly empty
+    let first = known.insert(&start, &act);
+    known.add_ridges(first);
     queue.push_back(Leaving {
-        v: known.insert(&start, &act),
+        v: first,
         keep_slacks: false,
         inherited: None,
         back: None,
@@ -125,7 +128,6 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
     let mut scratch = Scratch::default();
     let empty = Overlay::default();
     // one overlay and one scratch per thread, kept from batch to batch
-    let threads = rayon::current_num_threads().max(1);
     let mut walkers: Vec<(Overlay, Scratch)> = (0..threads).map(|_| Default::default()).collect();
     while !queue.is_empty() {
         leaving.clear();
@@ -175,7 +177,9 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
         }
         // the commit, in queue order: a vertex already known (found earlier in this batch, or
         // by its rows) is dropped. A walk checked its finds against what was known when it
-        // began, so the first find of a serial round is new
+        // began, so the first find of a serial round is new. (The ridges are added after:
+        // nothing here looks at them.)
+        let committed = known.len();
         for (n, f) in found.drain(..).enumerate() {
             let checked = serial && n == 0;
             if !checked && f.act.len() == rows.q && known.has_rows(&f.act) {
@@ -205,6 +209,7 @@ fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRo
                 slacks,
             });
         }
+        known.add_ridges(committed);
     }
     Ok(known.into_vertices())
 }
