@@ -14,6 +14,7 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{
     DMatrix, DVector, DefaultAllocator, DimMin, DimName, OMatrix, OVector, U2, U3, U4, U5, U6,
 };
+use rustc_hash::FxHashMap;
 
 /// Refined vertices closer than this (relative to the rescaled set, whose rows have
 /// max |bᵢ| = 1) are one vertex.
@@ -375,19 +376,35 @@ fn pivot_fallback(
         return facets_from_incidence(&urows, uniq, verts, &active, q);
     }
     let owner = nearest_kept(&verts, &keep, DUP_TOL);
-    let mut merged: Vec<Vec<usize>> = keep.iter().map(|&i| active.of(i).to_vec()).collect();
+    // the rows of the merged vertices, by the slot of the vertex kept for them: few slots
+    // have any, and the others keep the walk's rows as they are
+    let mut merged: FxHashMap<usize, Vec<usize>> = FxHashMap::default();
     for i in 0..verts.len() {
         if keep[owner[i]] != i {
-            merged[owner[i]].extend_from_slice(active.of(i));
+            merged
+                .entry(owner[i])
+                .or_insert_with(|| active.of(keep[owner[i]]).to_vec())
+                .extend_from_slice(active.of(i));
         }
     }
-    for m in &mut merged {
-        m.sort_unstable();
-        m.dedup();
+    let mut incidence = Incidence::with_capacity(keep.len(), active.all_rows().len());
+    for (slot, &i) in keep.iter().enumerate() {
+        match merged.get_mut(&slot) {
+            Some(m) => {
+                m.sort_unstable();
+                m.dedup();
+                incidence.push(m);
+            }
+            None => incidence.push(active.of(i)),
+        }
     }
-    let verts: Vec<DVector<f64>> = keep.iter().map(|&i| verts[i].clone()).collect();
-    let mut incidence = Incidence::with_capacity(merged.len(), merged.len() * q);
-    merged.iter().for_each(|m| incidence.push(m));
+    // (keep is increasing: the kept vertices are moved out in order, not copied)
+    let mut kept = keep.iter().peekable();
+    let verts: Vec<DVector<f64>> = verts
+        .into_iter()
+        .enumerate()
+        .filter_map(|(i, v)| kept.next_if_eq(&&i).map(|_| v))
+        .collect();
     facets_from_incidence(&urows, uniq, verts, &incidence, q)
 }
 
