@@ -188,19 +188,22 @@ impl Rows {
         /// more than twice γ_q (the margin also holds V's own rounding, |v.lo| ≤ ε|v.hi|). The
         /// looser bound (against |A|·|V|) costs a second product nothing, and only decides which
         /// rows, already within rounding of zero, are looked at exactly.
-        fn products(&self, v: &DMatrix<f64>, out: &mut Vec<f64>) -> Vec<f64> = products_portable;
+        fn products(&self, v: &[f64], out: &mut Vec<f64>, err: &mut Vec<f64>) -> () = products_portable;
     }
-    /// A·V into `out` (m × k, column-major; the walk reuses the buffer from vertex to vertex),
-    /// and the columns' error factors.
+    /// A·V into `out` (m × k, column-major) for V given column-major (q × k), and the columns'
+    /// error factors into `err`; the walk reuses the buffers from vertex to vertex.
     #[inline(always)]
-    fn products_portable(&self, v: &DMatrix<f64>, out: &mut Vec<f64>) -> Vec<f64> {
-        let vmax = v.column_iter().map(|c| c.amax() * self.gamma).collect();
+    fn products_portable(&self, v: &[f64], out: &mut Vec<f64>, err: &mut Vec<f64>) {
+        err.clear();
+        err.extend(
+            v.chunks_exact(self.q)
+                .map(|c| c.iter().fold(0.0_f64, |m, x| m.max(x.abs())) * self.gamma),
+        );
         out.clear();
-        out.reserve(self.len() * v.ncols());
-        for col in v.as_slice().chunks_exact(self.q) {
+        out.reserve(self.len() * err.len());
+        for col in v.chunks_exact(self.q) {
             self.row_sums(col, |sums| out.extend_from_slice(sums));
         }
-        vmax
     }
     /// aᵢ·x for every row, block after block of [`ROW_BLOCK`] rows (the last one shorter), each
     /// summed over A's columns in registers: axpys down the columns of A, independent lanes
@@ -731,11 +734,9 @@ fn first_hit(
 /// the f64 slacks at x0 and the f64 products A·d).
 fn ratio_test(rows: &Rows, x0: &[Dd], d: &[Dd], skip: &[usize]) -> Option<(usize, Dd)> {
     let slacks = rows.slacks_f64(x0, Vec::new());
-    let mut along = Vec::new();
-    let g = rows.products(
-        &DMatrix::from_iterator(rows.q, 1, d.iter().map(|v| v.hi)),
-        &mut along,
-    );
+    let (mut along, mut g) = (Vec::new(), Vec::new());
+    let dir: Vec<f64> = d.iter().map(|v| v.hi).collect();
+    rows.products(&dir, &mut along, &mut g);
     let exact = |i| (rows.slack(i, x0), rows.dot(i, d));
     let hit = first_hit(
         rows,
@@ -787,9 +788,9 @@ mod tests {
         let b: Vec<f64> = (0..m).map(|i| 1.0 + (i as f64 * 0.37).cos()).collect();
         let rows = Rows::new(a, b, q, 1.0);
         let v = DMatrix::from_fn(q, 3, |i, j| ((i * 3 + j) as f64 * 1.9).cos());
-        let (mut p, mut pp) = (Vec::new(), Vec::new());
-        let g = rows.products(&v, &mut p);
-        let gp = rows.products_portable(&v, &mut pp);
+        let (mut p, mut pp, mut g, mut gp) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        rows.products(v.as_slice(), &mut p, &mut g);
+        rows.products_portable(v.as_slice(), &mut pp, &mut gp);
         assert_eq!(p.len(), m * 3);
         assert!(p
             .iter()

@@ -68,6 +68,13 @@ struct Scratch {
     /// rows), beyond the allocator's small-block caches, and one was made and dropped per
     /// vertex found.
     spare: Vec<Vec<(f64, f64)>>,
+    /// The edges walked from a vertex, those of them with exact directions, those directions
+    /// (q × k, column-major, f64) and the products' error factors: four allocations a vertex,
+    /// were they made afresh.
+    walked: Vec<usize>,
+    exact: Vec<usize>,
+    dirs: Vec<f64>,
+    along_err: Vec<f64>,
 }
 
 /// Spare slack vectors a walker keeps at most.
@@ -239,37 +246,41 @@ fn walk_from(
     let simple = known.active(v).len() == rows.q && edges.len() == rows.q && edges.all_exact();
     // the edges to walk: all but the one back to the vertex this one was reached from and
     // those whose far end is known by its rows
-    let walked: Vec<usize> = (0..edges.len())
-        .filter(|&j| back.as_deref() != Some(edges.basis(j)))
-        .filter(|&j| known.far_end(v, edges.basis(j)).is_none())
-        .filter(|&j| {
-            // (the serial walk's overlay is always empty: no hash to compute)
-            local.is_empty() || local.far_end(edges.basis(j)).is_none()
-        })
-        .collect();
-    // A·d for every exact direction walked, at once, before any ratio test: the rows are
-    // read once per vertex instead of once per edge
-    let exact: Vec<usize> = walked
-        .iter()
-        .copied()
-        .filter(|&j| edges.exact(j).is_some())
-        .collect();
-    let dirs = DMatrix::from_fn(rows.q, exact.len(), |i, c| {
-        edges.exact(exact[c]).expect("exact")[i].hi
-    });
     let Scratch {
         cands,
         key,
         along,
         spare,
+        walked,
+        exact,
+        dirs,
+        along_err,
     } = scratch;
-    let along_err = rows.products(&dirs, along);
+    walked.clear();
+    walked.extend(
+        (0..edges.len())
+            .filter(|&j| back.as_deref() != Some(edges.basis(j)))
+            .filter(|&j| known.far_end(v, edges.basis(j)).is_none())
+            .filter(|&j| {
+                // (the serial walk's overlay is always empty: no hash to compute)
+                local.is_empty() || local.far_end(edges.basis(j)).is_none()
+            }),
+    );
+    // A·d for every exact direction walked, at once, before any ratio test: the rows are
+    // read once per vertex instead of once per edge
+    exact.clear();
+    exact.extend(walked.iter().copied().filter(|&j| edges.exact(j).is_some()));
+    dirs.clear();
+    for &j in exact.iter() {
+        dirs.extend(edges.exact(j).expect("exact").iter().map(|x| x.hi));
+    }
+    rows.products(dirs, along, along_err);
     let along = along.as_slice();
     let m = rows.len();
     if !exact.is_empty() && slack_at_v.is_none() {
         slack_at_v = Some(rows.slacks_f64(vert, Scratch::spare(spare)));
     }
-    for j in walked {
+    for &j in walked.iter() {
         let basis = edges.basis(j);
         let col = exact.iter().position(|&c| c == j);
         let (hit, line) = match (col, edges.exact(j)) {
