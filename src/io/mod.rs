@@ -6,7 +6,7 @@ mod invariant_io;
 mod polytope_io;
 mod tube_io;
 
-pub use atomic::write_atomic;
+pub use atomic::{write_atomic, write_atomic_with};
 pub use certified_set::certified_set_file;
 pub use polytope_io::{file_to_set as read_set_file, read_set, set_to_file, write_set, SetFile};
 pub use tube_io::{

@@ -151,8 +151,7 @@ pub enum WriteError {
 pub fn write_set(path: &Path, p: &Polytope, z: Option<&Zonotope>) -> Result<(), WriteError> {
     let fmt = FileFormat::from_path(path)?;
     let file = set_to_file(p, z)?;
-    let text = fmt.render(&file)?;
-    super::write_atomic(path, &text)?;
+    super::write_atomic_with(path, |w| fmt.write_to(&file, w))?;
     Ok(())
 }
 

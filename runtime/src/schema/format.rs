@@ -42,4 +42,45 @@ impl FileFormat {
         s.push('\n');
         Ok(s)
     }
+
+    /// Serialise in this format to `w`: the bytes of [`FileFormat::render`], streamed for
+    /// JSON (a set of 10⁵ vertices is tens of megabytes of text), whole for RON.
+    pub fn write_to<T: serde::Serialize>(
+        self,
+        value: &T,
+        mut w: impl std::io::Write,
+    ) -> std::io::Result<()> {
+        match self {
+            Self::Json => {
+                serde_json::to_writer_pretty(&mut w, value)?;
+                w.write_all(b"\n")
+            }
+            Self::Ron => {
+                let text = self.render(value).map_err(std::io::Error::other)?;
+                w.write_all(text.as_bytes())
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn write_to_gives_the_bytes_of_render() {
+        let value: std::collections::BTreeMap<&str, Vec<f64>> = [
+            ("a", vec![0.1, -2.5e-300, 1e300, 3.0]),
+            ("b", vec![]),
+            ("c", vec![f64::MIN_POSITIVE]),
+        ]
+        .into_iter()
+        .collect();
+        for fmt in [FileFormat::Json, FileFormat::Ron] {
+            let mut out = Vec::new();
+            fmt.write_to(&value, &mut out).expect("written");
+            let text = fmt.render(&value).expect("rendered");
+            assert_eq!(String::from_utf8(out).expect("UTF-8"), text, "{fmt:?}");
+        }
+    }
 }
