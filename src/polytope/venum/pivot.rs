@@ -64,7 +64,8 @@
 //!
 //! - *Batches.* On large inputs the queued vertices are walked in parallel, in batches whose
 //!   new vertices a serial commit names in queue order, so the answer is the serial walk's
-//!   bit for bit ([`walk`]).
+//!   bit for bit ([`walk`]). The threads wait for the commit, so what it does not need (the
+//!   ridges of the vertices it names) is added after it, one shard of the table per thread.
 //!
 //! The polar hull is near-linear in f64 and still faster, which is why the walk comes first
 //! only for visibly rounded rows (`super::rounded`).
@@ -575,13 +576,16 @@ impl LuDd {
 pub(super) type VerticesAndRows = (Vec<f64>, Incidence);
 
 /// The f64 slacks (a pair of numbers per row) kept for queued vertices, at most this many
-/// pairs in all (8 MiB): a vertex whose slacks are not kept computes them again (one product
-/// with the rows). It was 2²³ pairs (128 MiB). A fresh process pays a page fault per 4 KiB it
-/// first touches, and the 40-point 6-D rounded hull (1076 rows) touched 254 MiB in all, most of it
-/// slacks; at 2¹⁹ it touches half as much and converts in 0.82 of the time as a process (0.88 with
-/// 90 points, 0.98 with 15; pair by pair), while inside a warm process the time is the same
-/// (0.99–1.00; 2¹⁶ was 1.01–1.05 there).
-const SLACK_BUDGET: usize = 1 << 19;
+/// pairs in all (1 MiB): a vertex whose slacks are not kept computes them again (one product
+/// with the rows). It was 2²³ pairs (128 MiB), then 2¹⁹. A fresh process pays a page fault per
+/// 4 KiB it first touches, and the 40-point 6-D rounded hull (1076 rows) touched 254 MiB in all,
+/// most of it slacks; at 2¹⁹ it converted in 0.82 of the time as a process (pair by pair). A
+/// queued vertex's kept slacks are long out of the cache when it is walked, and since the slacks
+/// are computed a block of rows at a time, computing them again costs about what reading them
+/// back does: 2¹⁶ against 2¹⁹ is 0.96–0.99 of the time as a process on the 6-D hulls of 15 to
+/// 40 points (3440 → 2755 page faults on 15), 0.87–0.99 in-process, and 0.99–1.00 on the
+/// rounded 4-D and 5-D fixtures. (2¹⁶ was 1.01–1.05 in-process before that block-wise pass.)
+const SLACK_BUDGET: usize = 1 << 16;
 
 /// Ray shooting from the interior point: q moves, each exactly in the null space of the rows
 /// hit so far (a q × q double-double solve), each stopped by the exact first row hit, so the
