@@ -26,6 +26,8 @@ repetitions):
             (scale = max |coordinate| of the points).  Quality (outside the timing, as for every
             full enumeration): the worst row violation, and the original hull vertices' distance to
             the hull of the points (from the 5000 nearest points when there are more: an upper bound).
+            "Qhull, first call" is the first repetition alone (default options), which meets the
+            child's fresh heap as a process's one conversion does; /first = time over it.
   cdd       pycddlib (float): cdd.Polyhedron(H-matrix).get_generators(), own time limit
             --cdd-timeout (it is very slow in 6-D: "timeout").  Float cdd loses most vertices on
             these rows (14 of 407 in 4-D): the quality columns show it.
@@ -350,6 +352,14 @@ def secs(r):
     return f"{r['median_s']:.3g}"
 
 
+def qhull_first(r):
+    """The first of Qhull's repetitions (default options) alone: the call that meets a fresh heap in
+    its child, as the one conversion of a `poly convert` process does."""
+    if not r or not r.get("ok") or not r.get("times"):
+        return None
+    return {"ok": True, "median_s": r["times"][0], "options": r.get("options", "")}
+
+
 def ratio(num, den):
     ok = num and den and num.get("ok") and den.get("ok") and den["median_s"] > 0
     return f"{num['median_s'] / den['median_s']:.3g}" if ok else "-"
@@ -361,15 +371,18 @@ def g(r, key, spec="d"):
 
 def print_full(recs):
     """One row per (case, method): the full vertex enumerations."""
-    t = [["case", "dim", "rows", "hull V", "method", "options", "s", "V raw", "V 1e-9", "viol/s", "dorig/s", "/Qhull"]]
+    t = [["case", "dim", "rows", "hull V", "method", "options", "s", "V raw", "V 1e-9", "viol/s", "dorig/s", "/Qhull",
+          "/first"]]
     for r in recs:
         head = [r["case"], str(r["dim"]), str(r["rows"]), str(r["hull_vertices"])]
-        for key, label in (("qhull", "Qhull"), ("qhull_QJ", "Qhull"), ("qhull_Qt", "Qhull"), ("cdd", "cdd float"),
-                           ("exact", "ours exact"), ("in_process", "ours exact, in-process")):
-            x = r.get(key)
+        first = qhull_first(r.get("qhull"))
+        for key, label in (("qhull", "Qhull"), ("qhull_first", "Qhull, first call"), ("qhull_QJ", "Qhull"),
+                           ("qhull_Qt", "Qhull"), ("cdd", "cdd float"), ("exact", "ours exact"),
+                           ("in_process", "ours exact, in-process")):
+            x = first if key == "qhull_first" else r.get(key)
             opts = x.get("options", "") if x else ""
             t.append(head + [label, opts, secs(x), g(x, "raw"), g(x, "dedup"), g(x, "viol", ".1e"), g(x, "dorig", ".1e"),
-                             ratio(x, r["qhull"])])
+                             ratio(x, r["qhull"]), ratio(x, first)])
             head = ["", "", "", ""]
     print_aligned(t, left=(0, 4, 5))
 
@@ -502,7 +515,8 @@ def main():
           "V 1e-9 = their classes at max-norm distance 1e-9*scale (scale = max |coordinate| of the Gaussian points);\n"
           "viol/s = max (a x - b)/scale over the points and rounded rows; dorig/s = max distance/scale of the original hull\n"
           f"vertices to the hull of the points (NNLS; from the {PEER_NEAR} nearest points when there are more: an upper\n"
-          "bound); /Qhull = time over Qhull's with default options (< 1: faster than Qhull)")
+          "bound); /Qhull = time over Qhull's with default options (< 1: faster than Qhull); /first = over\n"
+          "Qhull's first call alone (default options; a fresh heap in its child, as a process's one conversion)")
     print_full(recs)
     print()
     print("--simplify: s, V = vertices and d/scale = distance/scale as reported (the binary's scale), met as reported;\n"
