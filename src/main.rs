@@ -10,8 +10,9 @@ use tubesynth::cli::{run, Cli};
 /// The parallel vertex walk allocates in two worker threads what the committing thread frees,
 /// batch after batch; with the default padding each worker's heap was grown and trimmed again
 /// at every batch: 1068 `mprotect` calls and about 900 more page faults in the rounded 6-D
-/// hull of 15 points, whose conversion then took 3–7 % longer as a process (6-D hulls of 15 to
-/// 40 points, docs/performance.md). The memory kept is at most this much per heap.
+/// hull of 15 points. With the padding the 6-D hulls of 15 to 25 points convert in 0.93–0.96 of
+/// the time as a process (40 points: the same; docs/performance.md). The memory kept is at
+/// most this much per heap.
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 const HEAP_TOP_PAD: libc::c_int = 8 << 20;
 

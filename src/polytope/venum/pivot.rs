@@ -580,11 +580,11 @@ pub(super) type VerticesAndRows = (Vec<f64>, Incidence);
 /// with the rows). It was 2²³ pairs (128 MiB), then 2¹⁹. A fresh process pays a page fault per
 /// 4 KiB it first touches, and the 40-point 6-D rounded hull (1076 rows) touched 254 MiB in all,
 /// most of it slacks; at 2¹⁹ it converted in 0.82 of the time as a process (pair by pair). A
-/// queued vertex's kept slacks are long out of the cache when it is walked, and since the slacks
-/// are computed a block of rows at a time, computing them again costs about what reading them
-/// back does: 2¹⁶ against 2¹⁹ is 0.96–0.99 of the time as a process on the 6-D hulls of 15 to
-/// 40 points (3440 → 2755 page faults on 15), 0.87–0.99 in-process, and 0.99–1.00 on the
-/// rounded 4-D and 5-D fixtures. (2¹⁶ was 1.01–1.05 in-process before that block-wise pass.)
+/// queued vertex's kept slacks are long out of the cache when it is walked, and the slacks are
+/// computed a block of rows at a time, so computing them again is cheap: 2¹⁶ against 2¹⁹ is
+/// 0.96–1.01 of the time as a process on the 6-D hulls of 15 to 40 points (3440 → 2755 page
+/// faults on 15), 0.87 and 0.96 in-process on 15 and 25 points, and 0.99–1.00 on the rounded
+/// 3-D and 4-D 60-point fixtures. (2¹⁶ was 1.01–1.05 in-process before that block-wise pass.)
 const SLACK_BUDGET: usize = 1 << 16;
 
 /// Ray shooting from the interior point: q moves, each exactly in the null space of the rows

@@ -334,7 +334,7 @@ impl Overlay {
         }
     }
     /// Nothing added, keeping the capacity: a walker's overlay serves batch after batch, and
-    /// one grown afresh for each batch rehashed its tables a dozen times per batch.
+    /// one made afresh for each batch grew its tables from empty, rehashing at each doubling.
     pub(super) fn clear(&mut self) {
         self.acts.clear();
         self.by_rows.first.clear();
