@@ -28,6 +28,12 @@ repetitions):
             the hull of the points (from the 5000 nearest points when there are more: an upper bound).
             "Qhull, first call" is the first repetition alone (default options), which meets the
             child's fresh heap as a process's one conversion does; /first = time over it.
+  qhull H   Qhull's own program (`qhull H Qx Fp TO OUT < IN` for dim > 4, SciPy's options; `qhull H
+            Fp` otherwise), as a process, like `poly convert`: it parses the rows (written with
+            Python's shortest round-trip repr, so the same doubles) and the interior point from a
+            text file and prints the intersections to a file (no fsync, which `poly convert`
+            does).  Debian's qhull-bin (Qhull 2020.2; SciPy bundles its own Qhull); skipped when
+            `qhull` is not on PATH or with --no-qhull-cli.  /qhull H = time over it.
   cdd       pycddlib (float): cdd.Polyhedron(H-matrix).get_generators(), own time limit
             --cdd-timeout (it is very slow in 6-D: "timeout").  Float cdd loses most vertices on
             these rows (14 of 407 in 4-D): the quality columns show it.
@@ -72,6 +78,7 @@ for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 import argparse
 import json
 import multiprocessing as mp
+import shutil
 import statistics
 import subprocess
 import tempfile
@@ -237,6 +244,38 @@ def peer_qhull(c, extra, reps, max_s, timeout):
     return dict(in_child(fn, timeout), options=opts if opts is not None else "(default)")
 
 
+def peer_qhull_cli(c, wdir, reps, max_s, timeout):
+    """`qhull H [Qx] Fp` as a process, reps times, on the case's rows and interior point (see the docstring)."""
+    exe = shutil.which("qhull")
+    if exe is None:
+        return {"ok": False, "skipped": True, "error": "qhull (the program) not on PATH"}
+    n = c["dim"]
+    inp, out = os.path.join(wdir, c["case"] + ".qhull_h.txt"), os.path.join(wdir, c["case"] + ".qhull_h.out")
+    with open(inp, "w") as f:  # the feasible point, then a x + (-b) <= 0 row by row
+        f.write(f"{n} 1\n" + " ".join(repr(float(x)) for x in c["interior"]) + "\n")
+        f.write(f"{n + 1}\n{len(c['b'])}\n")
+        for ai, bi in zip(c["a"], c["b"]):
+            f.write(" ".join(repr(float(x)) for x in ai) + " " + repr(float(-bi)) + "\n")
+    cmd = [exe, "H"] + (["Qx"] if n > 4 else []) + ["Fp", "TO", out]
+    times = []
+    for _ in range(reps):
+        with open(inp) as fin:
+            t0 = time.perf_counter()
+            try:
+                r = subprocess.run(cmd, stdin=fin, capture_output=True, text=True, timeout=timeout)
+            except subprocess.TimeoutExpired:
+                return {"ok": False, "timeout": True, "error": f"timed out after {timeout:.0f} s"}
+            times.append(time.perf_counter() - t0)
+        if r.returncode != 0:
+            return {"ok": False, "error": f"exit {r.returncode}: {(r.stderr or r.stdout).strip()[:200]}"}
+        if times[-1] > max_s:
+            break
+    x = np.loadtxt(out, skiprows=2, ndmin=2)
+    fin = np.all(np.isfinite(x), axis=1)
+    return {"ok": True, "times": times, "median_s": statistics.median(times), "reps": len(times), "raw": len(x),
+            "dedup": cluster_count(x[fin], DEDUP_REL * c["scale"]), "options": " ".join(cmd[1:-2])}
+
+
 def peer_cdd(c, reps, max_s, timeout):
     if cdd is None:
         return None
@@ -372,17 +411,18 @@ def g(r, key, spec="d"):
 def print_full(recs):
     """One row per (case, method): the full vertex enumerations."""
     t = [["case", "dim", "rows", "hull V", "method", "options", "s", "V raw", "V 1e-9", "viol/s", "dorig/s", "/Qhull",
-          "/first"]]
+          "/first", "/qhull H"]]
     for r in recs:
         head = [r["case"], str(r["dim"]), str(r["rows"]), str(r["hull_vertices"])]
         first = qhull_first(r.get("qhull"))
         for key, label in (("qhull", "Qhull"), ("qhull_first", "Qhull, first call"), ("qhull_QJ", "Qhull"),
-                           ("qhull_Qt", "Qhull"), ("cdd", "cdd float"), ("exact", "ours exact"),
+                           ("qhull_Qt", "Qhull"), ("qhull_cli", "Qhull, qhull H (process)"), ("cdd", "cdd float"),
+                           ("exact", "ours exact"),
                            ("in_process", "ours exact, in-process")):
             x = first if key == "qhull_first" else r.get(key)
             opts = x.get("options", "") if x else ""
             t.append(head + [label, opts, secs(x), g(x, "raw"), g(x, "dedup"), g(x, "viol", ".1e"), g(x, "dorig", ".1e"),
-                             ratio(x, r["qhull"]), ratio(x, first)])
+                             ratio(x, r["qhull"]), ratio(x, first), ratio(x, r.get("qhull_cli"))])
             head = ["", "", "", ""]
     print_aligned(t, left=(0, 4, 5))
 
@@ -422,6 +462,7 @@ def main():
     ap.add_argument("--no-build", action="store_true", help="accepted for symmetry; this script never builds")
     ap.add_argument("--skip-exact", action="store_true", help="do not run the exact `poly convert`")
     ap.add_argument("--no-cdd", action="store_true", help="skip pycddlib")
+    ap.add_argument("--no-qhull-cli", action="store_true", help="skip Qhull's own program (qhull H) as a process")
     ap.add_argument("--peer-timeout", type=float, default=600.0, help="time limit of each Qhull measurement")
     ap.add_argument("--cdd-timeout", type=float, default=120.0, help="time limit of the cdd measurement")
     ap.add_argument("--ours-timeout", type=float, default=900.0, help="time limit of each run of our binary")
@@ -469,6 +510,9 @@ def main():
             for key, extra in (("qhull", None), ("qhull_QJ", "QJ"), ("qhull_Qt", "Qt")):
                 print(f"  Qhull {qhull_options(c['dim'], extra) or '(default)'} ...", flush=True)
                 rec[key] = peer_qhull(c, extra, reps, args.max_rep_s, args.peer_timeout)
+            print("  qhull H (a process) ...", flush=True)
+            rec["qhull_cli"] = (None if args.no_qhull_cli
+                                else peer_qhull_cli(c, wdir, reps, args.max_rep_s, args.peer_timeout))
             print("  cdd ...", flush=True)
             rec["cdd"] = None if args.no_cdd else peer_cdd(c, reps, args.max_rep_s, args.cdd_timeout)
             exact_v, rec["exact"] = None, {"ok": False, "skipped": True}
@@ -498,7 +542,7 @@ def main():
                 if sr["ok"]:
                     sr["check"] = check_simplify(c, read_v(out), sr["line"], exact_v, args.check_exact_max, d_p)
                 rec["simplify"][tol] = sr
-            for who in ["qhull", "qhull_QJ", "qhull_Qt", "cdd", "exact", "in_process"] + [f"simplify {t}" for t in tols]:
+            for who in ["qhull", "qhull_QJ", "qhull_Qt", "qhull_cli", "cdd", "exact", "in_process"] + [f"simplify {t}" for t in tols]:
                 r = rec["simplify"][who.split()[1]] if who.startswith("simplify") else rec.get(who)
                 if r is not None and not r.get("ok") and not r.get("skipped"):
                     print(f"    {who}: {r['error'][:300]}", flush=True)
@@ -516,7 +560,8 @@ def main():
           "viol/s = max (a x - b)/scale over the points and rounded rows; dorig/s = max distance/scale of the original hull\n"
           f"vertices to the hull of the points (NNLS; from the {PEER_NEAR} nearest points when there are more: an upper\n"
           "bound); /Qhull = time over Qhull's with default options (< 1: faster than Qhull); /first = over\n"
-          "Qhull's first call alone (default options; a fresh heap in its child, as a process's one conversion)")
+          "Qhull's first call alone (default options; a fresh heap in its child, as a process's one conversion);\n"
+          "/qhull H = over Qhull's own program as a process (rows and intersections in text files, as ours in JSON)")
     print_full(recs)
     print()
     print("--simplify: s, V = vertices and d/scale = distance/scale as reported (the binary's scale), met as reported;\n"
