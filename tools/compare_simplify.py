@@ -32,7 +32,7 @@ repetitions):
             Fp` otherwise), as a process, like `poly convert`: it parses the rows (written with
             Python's shortest round-trip repr, so the same doubles) and the interior point from a
             text file and prints the intersections to a file (no fsync, which `poly convert`
-            does).  Debian's qhull-bin (Qhull 2020.2; SciPy bundles its own Qhull); skipped when
+            does).  Debian's qhull-bin (Qhull 2020.2, the version SciPy 1.17 bundles); skipped when
             `qhull` is not on PATH or with --no-qhull-cli.  /qhull H = time over it.
   cdd       pycddlib (float): cdd.Polyhedron(H-matrix).get_generators(), own time limit
             --cdd-timeout (it is very slow in 6-D: "timeout").  Float cdd loses most vertices on
