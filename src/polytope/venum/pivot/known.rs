@@ -77,7 +77,9 @@ impl Ridges {
         }
     }
     /// The ridges of the simple vertices (q rows active) among `ids`, in order, each shard on a
-    /// thread of its own.
+    /// thread of its own. Each thread hashes every key and keeps its shard's: q hashes of
+    /// q − 1 rows cost little next to the insertions' cache misses, and handing the keys out
+    /// would be serial work for the thread the others wait for.
     pub(super) fn insert_all(&mut self, active: &Incidence, ids: std::ops::Range<usize>, q: usize) {
         let n = self.shards.len();
         if n == 1 {
