@@ -40,9 +40,10 @@ pub struct Plan {
     pub qp_iterations: u32,
     /// QPs solved.
     pub sqp_iterations: usize,
-    /// QPs of this step that the active-set solver did not solve to [`das::KKT_TOL`] (step
-    /// limit, a failed check, or a reported infeasibility) and Clarabel re-solved: the safety
-    /// net of [`QpSolver::DualActiveSet`].
+    /// QPs of this step that the active-set solver did not solve (step limit, or a reported
+    /// infeasibility), or whose solution the step returns and that failed the check against
+    /// their KKT conditions to [`das::KKT_TOL`], and that Clarabel re-solved: the safety net
+    /// of [`QpSolver::DualActiveSet`].
     pub qp_resolves: u32,
     /// Wall-clock time of the step.
     pub solve_time: Duration,
@@ -62,6 +63,15 @@ pub struct Mpc {
     /// of the QP they belong to: the next solve starts from them.
     active_guess: Vec<usize>,
     guess_obstacles: usize,
+}
+
+/// The SQP step's size: the largest change of an input increment between the iterate `z`
+/// and a QP's solution `znew` (both in the layout z = (Δv, ε); ε is not an input).
+fn input_step(znew: &[f64], z: &DVector<f64>) -> f64 {
+    let n = z.len();
+    (0..n - 1)
+        .map(|i| (znew[i] - z[i]).abs())
+        .fold(0.0, f64::max)
 }
 
 fn finite(xs: &[f64]) -> bool {
@@ -229,7 +239,7 @@ impl Mpc {
         };
         let (mut qp_iterations, mut sqp_iterations, mut qp_resolves) = (0, 0, 0);
         let mut status = PlanStatus::NotConverged;
-        for _ in 0..iterations {
+        for iteration in 0..iterations {
             let u = inputs(st, lay, &z, &u_prev);
             let traj = simulate(&self.set.model, &xi0, &u, preview);
             let result = match st.qp_solver {
@@ -256,12 +266,24 @@ impl Mpc {
                     let limit = 4 * (c.d.len() as u32 + lay.nz as u32);
                     let s =
                         das::solve_from(&c.h, &c.g, &c.ct, &c.d, Some(&c.support), &guess, limit);
+                    let znew = CondensedQp::to_layout(&s.x);
+                    // the check guards the plan, so it runs on the QP whose solution the step
+                    // returns (the last: converged, one real-time iteration, or the iteration
+                    // limit); an earlier QP's solution only chooses the next linearisation point
+                    // and the next guess, where an error costs iterations, not the result.
+                    // Checking every QP was about 10 % of the converged step at Hp 32.
+                    let returned = st.mode == SqpMode::RealTime
+                        || iteration + 1 == iterations
+                        || input_step(&znew, &z) <= st.sqp_tol;
                     let accepted = s.status == DasStatus::Solved
-                        && das::kkt_residuals(&c.h, &c.g, &c.ct, &c.d, &s).worst() <= das::KKT_TOL;
+                        && finite(&znew)
+                        && (!returned
+                            || das::kkt_residuals(&c.h, &c.g, &c.ct, &c.d, &s).worst()
+                                <= das::KKT_TOL);
                     if accepted {
                         guess = s.active.iter().map(|a| a.0).collect();
                         Ok(QpResult {
-                            z: Some(CondensedQp::to_layout(&s.x)),
+                            z: Some(znew),
                             status: "Solved".into(),
                             iterations: s.iterations,
                         })
@@ -300,9 +322,8 @@ impl Mpc {
                 let why = format!("QP {:?} after {} iterations", r.status, r.iterations);
                 return Ok(self.fallback(&xi0, &u_prev, preview, why, started, qp_resolves));
             };
-            let znew = DVector::from_column_slice(&znew[..lay.nz]);
-            let step = (&znew - &z).rows(0, lay.nz - 1).amax();
-            z = znew;
+            let step = input_step(&znew, &z);
+            z = DVector::from_column_slice(&znew[..lay.nz]);
             if st.mode == SqpMode::RealTime {
                 status = PlanStatus::RealTimeIteration;
             } else if step <= st.sqp_tol {

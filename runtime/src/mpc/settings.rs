@@ -33,8 +33,9 @@ pub enum QpSolver {
     Clarabel,
     /// The QP condensed onto the blocked input increments and the slack, by a dense dual
     /// active-set method (Goldfarb–Idnani): exact, and about as many steps as active rows.
-    /// A solve that hits its step limit, reports infeasibility or fails the KKT check is
-    /// re-solved by Clarabel in the same step (`Plan::qp_resolves`). The default.
+    /// A solve that hits its step limit or reports infeasibility, and the QP whose solution
+    /// the step returns if it fails the KKT check, are re-solved by Clarabel in the same step
+    /// (`Plan::qp_resolves`). The default.
     DualActiveSet,
 }
 
