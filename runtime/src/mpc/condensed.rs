@@ -14,9 +14,11 @@
 //! soft, obstacle, input and rate row becomes a dense row in z. ε has no curvature in (37);
 //! [`EPS_CURVATURE`] gives it just enough for H ≻ 0.
 
+use super::kernels::{axpy, dot};
 use super::obstacle::Obstacle;
 use super::problem::{count, Layout};
 use super::settings::MpcSettings;
+use super::wide::twin;
 use crate::model::{Input, State};
 use crate::tube_set::TubeSet;
 use nalgebra::{DMatrix, DVector};
@@ -65,10 +67,25 @@ impl CondensedQp {
     }
 }
 
-/// Build the condensed QP at the iterate `z_hat` (whose inputs are `u_hat` and trajectory
-/// `traj`).
+twin! {
+    /// Build the condensed QP at the iterate `z_hat` (whose inputs are `u_hat` and trajectory
+    /// `traj`). (Compiled for AVX2 when the processor has it: [`super::wide`].)
+    #[allow(clippy::too_many_arguments)]
+    pub fn condense(
+        set: &TubeSet,
+        st: &MpcSettings,
+        lay: &Layout,
+        scales: &[f64],
+        z_hat: &DVector<f64>,
+        traj: &[State],
+        u_prev: &Input,
+        obstacles: &[Obstacle],
+    ) -> CondensedQp = condense_portable;
+}
+
 #[allow(clippy::too_many_arguments)]
-pub fn condense(
+#[inline(always)]
+fn condense_portable(
     set: &TubeSet,
     st: &MpcSettings,
     lay: &Layout,
@@ -96,35 +113,42 @@ pub fn condense(
     let width: Vec<usize> = (0..=hp)
         .map(|k| if k == 0 { 0 } else { input_width(k - 1) })
         .collect();
-    let mut sens: Vec<DMatrix<f64>> = Vec::with_capacity(hp + 1);
-    sens.push(DMatrix::zeros(6, nz));
+    // Sₖᵀ (nz × 6, column-major) for k = 0..=Hp, one block of 6·nz after the other: column r of
+    // a block, ∂x_k[r]/∂y, is contiguous, so the recursion, the rows and the weighted states
+    // below are axpys and copies over contiguous prefixes (Sₖ itself, 6 × nz, would make every
+    // one of them a stride-6 gather)
+    let block = 6 * nz;
+    let mut sens_t = vec![0.0; (hp + 1) * block];
     for k in 0..hp {
         let a = m.ad + m.gamma * m.model.jacobian_g(&traj[k]);
-        let mut next = DMatrix::zeros(6, nz);
-        // column by column with the fixed-size 6 × 6 product: a general gemm of 6 × 6 by
-        // 6 × w paid more in dispatch than in arithmetic here
         let w = width[k];
-        let (src, dst) = (sens[k].as_slice(), next.as_mut_slice());
-        for q in 0..w {
-            let col = a * State::from_column_slice(&src[6 * q..6 * q + 6]);
-            dst[6 * q..6 * q + 6].copy_from_slice(col.as_slice());
+        let (done, next) = sens_t.split_at_mut((k + 1) * block);
+        let (src, dst) = (&done[k * block..], &mut next[..block]);
+        // Sₖ₊₁ᵀ = Sₖᵀ Aₖᵀ + DₖᵀBdᵀ: column r of Sₖ₊₁ᵀ is Σ_c A[r, c]·(column c of Sₖᵀ)
+        for r in 0..6 {
+            let out = &mut dst[r * nz..r * nz + w];
+            for c in 0..6 {
+                let arc = a[(r, c)];
+                if arc != 0.0 {
+                    axpy(arc, &src[c * nz..c * nz + w], out);
+                }
+            }
         }
         for (j, &c) in counts[k].iter().enumerate() {
             if c != 0.0 {
                 for i in 0..3 {
                     for r in 0..6 {
-                        next[(r, V + 3 * j + i)] += m.bd[(r, i)] * c;
+                        dst[r * nz + V + 3 * j + i] += m.bd[(r, i)] * c;
                     }
                 }
             }
         }
-        sens.push(next);
     }
-    let affine: Vec<DVector<f64>> = (0..=hp)
+    let sens = |k: usize, r: usize| &sens_t[k * block + r * nz..k * block + (r + 1) * nz];
+    let affine: Vec<[f64; 6]> = (0..=hp)
         .map(|k| {
             let w = width[k];
-            DVector::from_column_slice(traj[k].as_slice())
-                - sens[k].columns(0, w) * y_hat.rows(0, w)
+            std::array::from_fn(|r| traj[k][r] - dot(&sens(k, r)[..w], &y_hat.as_slice()[..w]))
         })
         .collect();
     // cost
@@ -137,21 +161,24 @@ pub fn condense(
         .filter(|&r| st.q[r] > 0.0)
         .map(|r| (r, (2.0 * st.q[r]).sqrt()))
         .collect();
-    let mut stacked = DMatrix::zeros(weighted.len() * hp.saturating_sub(1), nz);
-    let mut rho = DVector::zeros(stacked.nrows());
+    // Mᵀ is built (its columns, the rows of M, are contiguous), then M as its transpose: gemm
+    // on the explicit transpose, since nalgebra's gemm_tr forms one dot product per entry
+    // while gemm goes through the blocked kernel
+    let stacked_rows = weighted.len() * hp.saturating_sub(1);
+    let mut stacked_t = DMatrix::zeros(nz, stacked_rows);
+    let mut rho = DVector::zeros(stacked_rows);
     for k in 1..hp {
         let w = width[k];
         for (c, &(r, sq)) in weighted.iter().enumerate() {
             let row = (k - 1) * weighted.len() + c;
-            for q in 0..w {
-                stacked[(row, q)] = sq * sens[k][(r, q)];
+            let col = &mut stacked_t.as_mut_slice()[row * nz..row * nz + w];
+            for (out, s) in col.iter_mut().zip(&sens(k, r)[..w]) {
+                *out = sq * s;
             }
             rho[row] = sq * (affine[k][r] - reference[r]);
         }
     }
-    // gemm on the explicit transpose: nalgebra's gemm_tr forms one dot product per entry,
-    // while gemm goes through the blocked kernel
-    let stacked_t = stacked.transpose();
+    let stacked = stacked_t.transpose();
     // the rows of step k are zero beyond width[k], which grows with k: groups of
     // STAIRCASE_STEPS steps take the product on their widest prefix only (a quarter fewer
     // flops at Hp = 32), the steps at full width in one product
@@ -223,16 +250,12 @@ pub fn condense(
         })
         .collect();
     for k in 1..=hp {
-        let (sk, w, xk) = (&sens[k], width[k], &traj[k]);
-        let skv = sk.as_slice();
+        let (w, xk) = (width[k], &traj[k]);
         for (i, entries) in state_rows.iter().enumerate() {
             let col = &mut ct.as_mut_slice()[row * nz..row * nz + nz];
             let mut off = set.state_b[i];
             for &(c, v) in entries {
-                // S_k is 6 × nz column-major: entry (c, q) at 6q + c
-                for (q, cq) in col[..w].iter_mut().enumerate() {
-                    *cq += v * skv[6 * q + c];
-                }
+                axpy(v, &sens(k, c)[..w], &mut col[..w]);
                 off -= v * affine[k][c];
             }
             col[E] = -scales[i];
@@ -242,9 +265,9 @@ pub fn condense(
         }
         for ob in obstacles.iter().take(lay.no) {
             let (phi, gr) = ob.phi(xk[5], xk[4], set.s_z, set.y_z);
-            let mut col = ct.column_mut(row);
-            for q in 0..w {
-                col[q] = -(gr[0] * sk[(5, q)] + gr[1] * sk[(4, q)]);
+            let col = &mut ct.as_mut_slice()[row * nz..row * nz + w];
+            for (q, cq) in col.iter_mut().enumerate() {
+                *cq = -(gr[0] * sens(k, 5)[q] + gr[1] * sens(k, 4)[q]);
             }
             col[E] = -1.0;
             d[row] = phi - 1.0 - gr[0] * xk[5] - gr[1] * xk[4]

@@ -25,6 +25,8 @@
 //! the sparse interior-point solve of the multiple-shooting QP, which cannot be warm-started
 //! and pays ~10 factorisations of the full KKT system.
 
+use super::kernels::{axpy, dot, dot_and_norm2};
+use super::wide::twin;
 use nalgebra::{DMatrix, DVector};
 
 /// Relative feasibility tolerance: row i counts as violated when
@@ -69,7 +71,6 @@ struct State<'a> {
     norms: Vec<f64>,
     /// Row i touches only variables 0..support[i].
     support: Vec<usize>,
-    chol: nalgebra::Cholesky<f64, nalgebra::Dyn>,
     /// L⁻ᵀ, the factor J of the unconstrained start.
     j0: DMatrix<f64>,
     /// Jᵀg, rotated with J's columns (so that a refresh need not form it again).
@@ -84,6 +85,8 @@ struct State<'a> {
     dvec: DVector<f64>,
     z: DVector<f64>,
     rr: Vec<f64>,
+    /// x in J's coordinates (x = Jy), a refresh's scratch.
+    y: Vec<f64>,
     iterations: u32,
     /// Where the next most-violated scan starts.
     price_from: usize,
@@ -98,6 +101,7 @@ enum Added {
 }
 
 impl<'a> State<'a> {
+    #[inline(always)]
     fn new(
         h: &DMatrix<f64>,
         g: &'a DVector<f64>,
@@ -111,7 +115,7 @@ impl<'a> State<'a> {
             None => vec![n; d.len()],
         };
         let chol = h.clone().cholesky()?;
-        let j0 = inverse_transpose_lower(&chol.l())?;
+        let j0 = inverse_transpose_lower(chol.l_dirty())?;
         // rows are zero beyond their support (the caller's promise), so the norms skip it too
         let norms = (0..d.len())
             .map(|i| ct.column(i).rows(0, support[i]).norm())
@@ -121,7 +125,6 @@ impl<'a> State<'a> {
             d,
             norms,
             support,
-            chol,
             jg: vec![0.0; n],
             j0,
             g,
@@ -134,6 +137,7 @@ impl<'a> State<'a> {
             dvec: DVector::zeros(n),
             z: DVector::zeros(n),
             rr: vec![0.0; n],
+            y: vec![0.0; n],
             iterations: 0,
             price_from: 0,
         };
@@ -142,10 +146,17 @@ impl<'a> State<'a> {
     }
 
     /// The unconstrained minimum x = −H⁻¹g with no active row, J = L⁻ᵀ.
+    #[inline(always)]
     fn reset(&mut self) {
         self.j.copy_from(&self.j0);
-        self.jg.copy_from_slice(self.j0.tr_mul(self.g).as_slice());
-        self.x = -self.chol.solve(self.g);
+        // x = −H⁻¹g = −L⁻ᵀ(L⁻¹g) = −J₀(J₀ᵀg), from the products already at hand
+        let (n, j0, g) = (self.x.len(), self.j0.as_slice(), self.g.as_slice());
+        let x = self.x.as_mut_slice();
+        x.fill(0.0);
+        for (c, jgc) in self.jg.iter_mut().enumerate() {
+            *jgc = dot(&j0[c * n..(c + 1) * n], g);
+            axpy(-*jgc, &j0[c * n..(c + 1) * n], x);
+        }
         self.r.fill(0.0);
         for &i in &self.active {
             self.is_active[i] = false;
@@ -156,13 +167,11 @@ impl<'a> State<'a> {
 
     /// The primal direction z = J₂d₂ and dual direction r = R⁻¹d₁ for row p (d = Jᵀn_p,
     /// n_p = −c_p); returns ‖d₂‖ > 0 (whether z moves row p at all).
+    #[inline(always)]
     fn directions(&mut self, p: usize) -> bool {
         let (n, q) = (self.x.len(), self.active.len());
         self.normal_in_j(p);
-        self.z.fill(0.0);
-        for c in q..n {
-            self.z.axpy(self.dvec[c], &self.j.column(c), 1.0);
-        }
+        self.project();
         // R r = d₁ by columns (R is column-major, so each column is one contiguous slice)
         self.rr[..q].copy_from_slice(&self.dvec.as_slice()[..q]);
         upper_solve_in_place(&self.r, &mut self.rr[..q]);
@@ -170,20 +179,33 @@ impl<'a> State<'a> {
         self.dvec.rows(q, n - q).norm() > DEPENDENCE_TOL * self.dvec.norm()
     }
 
+    /// z = J₂d₂: the part of the normal in `dvec` outside the active span, back in x's space.
+    #[inline(always)]
+    fn project(&mut self) {
+        let (n, q) = (self.x.len(), self.active.len());
+        let (js, z) = (self.j.as_slice(), self.z.as_mut_slice());
+        z.fill(0.0);
+        for c in q..n {
+            axpy(self.dvec[c], &js[c * n..(c + 1) * n], z);
+        }
+    }
+
     /// d = Jᵀn_p (n_p = −c_p) into `dvec`.
+    #[inline(always)]
     fn normal_in_j(&mut self, p: usize) {
-        let len = self.support[p];
-        self.dvec.gemv_tr(
-            -1.0,
-            &self.j.rows(0, len),
-            &self.ct.column(p).rows(0, len),
-            0.0,
-        );
+        let (n, len) = (self.x.len(), self.support[p]);
+        // over the row's support only: the columns of J are contiguous, so each entry is one dot
+        let row = &self.ct.as_slice()[p * n..p * n + len];
+        let js = self.j.as_slice();
+        for (c, dc) in self.dvec.iter_mut().enumerate() {
+            *dc = -dot(&js[c * n..c * n + len], row);
+        }
     }
 
     /// Add row p to the factors only (J and R), leaving x and the multipliers to a
     /// [`State::refresh`]: what a warm start needs, without the primal and dual directions of
     /// a step (z = J₂d₂, r = R⁻¹d₁) that it would discard.
+    #[inline(always)]
     fn factor_in(&mut self, p: usize) -> Added {
         self.iterations += 1;
         self.normal_in_j(p);
@@ -196,11 +218,13 @@ impl<'a> State<'a> {
     }
 
     /// s_p = d_p − c_pᵀx (negative: violated).
+    #[inline(always)]
     fn slack(&self, p: usize) -> f64 {
         self.d[p] - self.row_dot(p, &self.x)
     }
 
     /// c_pᵀv over the row's support.
+    #[inline(always)]
     fn row_dot(&self, p: usize, v: &DVector<f64>) -> f64 {
         let (len, n) = (self.support[p], v.len());
         dot(
@@ -209,6 +233,9 @@ impl<'a> State<'a> {
         )
     }
 
+    /// Make row p active with multiplier `up`; `dvec` must hold d = Jᵀn_p for the current
+    /// factors.
+    #[inline(always)]
     fn push_active(&mut self, p: usize, up: f64) {
         let q = self.active.len();
         add_constraint((&mut self.j, &mut self.jg), &mut self.r, &mut self.dvec, q);
@@ -217,6 +244,7 @@ impl<'a> State<'a> {
         self.is_active[p] = true;
     }
 
+    #[inline(always)]
     fn remove_active(&mut self, l: usize) {
         let q = self.active.len();
         self.is_active[self.active[l]] = false;
@@ -227,6 +255,7 @@ impl<'a> State<'a> {
 
     /// The method's step for a violated row p: full steps that make it active, partial steps
     /// that drop a row whose multiplier reaches zero first.
+    #[inline(always)]
     fn add(&mut self, p: usize, max_iter: u32) -> Result<(), DasStatus> {
         let mut up = 0.0;
         loop {
@@ -274,6 +303,7 @@ impl<'a> State<'a> {
     /// The most violated inactive row (violation over its norm) of the first window of rows
     /// that has one, the windows taken cyclically from where the last choice was found
     /// (partial pricing); None when no row is violated.
+    #[inline(always)]
     fn most_violated(&mut self) -> Option<usize> {
         let m = self.d.len();
         let xn = self.x.norm();
@@ -319,6 +349,7 @@ impl<'a> State<'a> {
     /// The rows dropped leave by the same rotations as a drop in [`State::add`], so the rows
     /// that stay keep their factors: rebuilding the remaining set from the unconstrained start,
     /// as this once did, re-added about 30 rows to drop 2 on the obstacle QPs at Hp = 32.
+    #[inline(always)]
     fn warm_start(&mut self, guess: &[usize]) {
         for &p in guess {
             if p < self.d.len() && !self.is_active[p] && self.norms[p] > 0.0 {
@@ -350,25 +381,32 @@ impl<'a> State<'a> {
     /// ([`State::factor_in`]) and takes x and u from here: stepping to each guessed row from
     /// the unconstrained minimum, as it once did, made long steps (ε sits at −λ/ρ there) and
     /// computed directions it then discarded. Jᵀg is not formed here: it is rotated with J.
+    #[inline(always)]
     fn refresh(&mut self) {
         let (n, q) = (self.x.len(), self.active.len());
         let jg = &self.jg;
-        let mut y = DVector::zeros(n);
+        let y = &mut self.y;
+        let rs = self.r.as_slice();
         for k in 0..q {
             // Rᵀy₁ = b_A row k: column k of R, contiguous
-            let rk = &self.r.as_slice()[k * n..k * n + k];
-            y[k] = (-self.d[self.active[k]] - dot(rk, &y.as_slice()[..k])) / self.r[(k, k)];
+            let rk = &rs[k * n..k * n + k];
+            y[k] = (-self.d[self.active[k]] - dot(rk, &y[..k])) / rs[k * n + k];
         }
         for k in q..n {
             y[k] = -jg[k];
         }
-        self.x.gemv(1.0, &self.j, &y, 0.0);
+        let (js, x) = (self.j.as_slice(), self.x.as_mut_slice());
+        x.fill(0.0);
+        for (c, &yc) in y.iter().enumerate() {
+            axpy(yc, &js[c * n..(c + 1) * n], x);
+        }
         for i in 0..q {
             self.u[i] = y[i] + jg[i];
         }
         upper_solve_in_place(&self.r, &mut self.u[..q]);
     }
 
+    #[inline(always)]
     fn finish(self, status: DasStatus) -> DasSolution {
         DasSolution {
             status,
@@ -463,12 +501,26 @@ pub fn solve(
     solve_from(h, g, ct, d, None, &[], max_iter)
 }
 
-/// As [`solve`], with two aids. `support[i]`, if given, says that row i touches only the
-/// variables `0..support[i]` (zeros beyond are then never read). `guess` is a set of rows to
-/// start from as active (e.g. the previous SQP iteration's active set); a wrong guess costs
-/// time, never the result: the start is turned into a valid state of the method (or abandoned
-/// for the cold one) before it proceeds.
-pub fn solve_from(
+twin! {
+    /// As [`solve`], with two aids. `support[i]`, if given, says that row i touches only the
+    /// variables `0..support[i]` (zeros beyond are then never read). `guess` is a set of rows to
+    /// start from as active (e.g. the previous SQP iteration's active set); a wrong guess costs
+    /// time, never the result: the start is turned into a valid state of the method (or abandoned
+    /// for the cold one) before it proceeds.
+    /// (Compiled for AVX2 when the processor has it: [`super::wide`].)
+    pub fn solve_from(
+        h: &DMatrix<f64>,
+        g: &DVector<f64>,
+        ct: &DMatrix<f64>,
+        d: &DVector<f64>,
+        support: Option<&[usize]>,
+        guess: &[usize],
+        max_iter: u32,
+    ) -> DasSolution = solve_from_portable;
+}
+
+#[inline(always)]
+fn solve_from_portable(
     h: &DMatrix<f64>,
     g: &DVector<f64>,
     ct: &DMatrix<f64>,
@@ -496,41 +548,49 @@ pub fn solve_from(
         if let Err(status) = s.add(p, max_iter) {
             return s.finish(status);
         }
-        // keep the next choice of row and step exact (O(n²), against O(mn) for the choice)
+        // keep the next choice of row and step exact (O(n²), against O(mn) for the choice).
+        // Measured without it (one refresh at the end): 10–15 % faster, but on the stress
+        // suite's QPs whose ε has almost no curvature the multipliers drifted until the end's
+        // refresh found one negative
         s.refresh();
     }
 }
 
-/// L⁻ᵀ for a lower-triangular L with a nonzero diagonal, by forward substitution on the
-/// columns of the identity, skipping the zeros above each column's diagonal: n³/6 flops,
-/// against n³/2 for a general triangular solve with n right-hand sides.
+/// L⁻ᵀ for a lower-triangular L with a nonzero diagonal (only L's lower triangle is read).
+/// Column i of U = L⁻ᵀ is row i of L⁻¹, and the rows of LX = I give
+/// X[i, :] = (e_iᵀ − Σ_{k<i} L[i, k]·X[k, :]) / L[i, i], where X[k, :] is zero beyond k: so each
+/// column of U is a sum of the earlier ones, axpys over contiguous prefixes, and one scaling.
+/// That is n³/6 flops, against n³/2 for a general triangular solve with n right-hand sides,
+/// with n divisions rather than one per entry.
+#[inline(always)]
 fn inverse_transpose_lower(l: &DMatrix<f64>) -> Option<DMatrix<f64>> {
     let n = l.nrows();
-    // column j of L⁻¹ is row j of L⁻ᵀ; it is built in a contiguous buffer
-    // by columns of L (contiguous in column-major storage): x ← x − x_k·L[k+1.., k]
-    let mut inv = DMatrix::zeros(n, n);
-    let mut x = vec![0.0; n];
     let ls = l.as_slice();
-    for j in 0..n {
-        x[j..].fill(0.0);
-        x[j] = 1.0;
-        for k in j..n {
-            let lkk = ls[k * n + k];
-            if lkk == 0.0 || !lkk.is_finite() {
-                return None;
+    if (0..n).any(|k| ls[k * n + k] == 0.0 || !ls[k * n + k].is_finite()) {
+        return None;
+    }
+    let mut u = DMatrix::zeros(n, n);
+    let us = u.as_mut_slice();
+    for i in 0..n {
+        let (done, rest) = us.split_at_mut(i * n);
+        let col = &mut rest[..=i];
+        col[i] = 1.0;
+        for k in 0..i {
+            let lik = ls[k * n + i];
+            if lik != 0.0 {
+                axpy(-lik, &done[k * n..=k * n + k], &mut col[..=k]);
             }
-            let xk = x[k] / lkk;
-            x[k] = xk;
-            axpy(-xk, &ls[k * n + k + 1..(k + 1) * n], &mut x[k + 1..]);
         }
-        for i in j..n {
-            inv[(j, i)] = x[i];
+        let inv = 1.0 / ls[i * n + i];
+        for v in col.iter_mut() {
+            *v *= inv;
         }
     }
-    Some(inv)
+    Some(u)
 }
 
 /// Givens rotation (c, s) with c·a + s·b = hypot(a, b), −s·a + c·b = 0.
+#[inline(always)]
 fn givens(a: f64, b: f64) -> (f64, f64, f64) {
     // no overflow is possible at the magnitudes of a QP's factors; sqrt is 3× faster than hypot
     let h = (a * a + b * b).sqrt();
@@ -542,6 +602,7 @@ fn givens(a: f64, b: f64) -> (f64, f64, f64) {
 }
 
 /// Rotate columns a, b of J: J ← J·[[c, −s], [s, c]], and entries a, b of Jᵀg with them.
+#[inline(always)]
 fn rotate_columns((j, jg): (&mut DMatrix<f64>, &mut [f64]), a: usize, b: usize, c: f64, s: f64) {
     debug_assert!(a < b);
     let (ga, gb) = (jg[a], jg[b]);
@@ -558,54 +619,9 @@ fn rotate_columns((j, jg): (&mut DMatrix<f64>, &mut [f64]), a: usize, b: usize, 
     }
 }
 
-/// Σ aᵢbᵢ over two slices of equal length (four partial sums, so the loop vectorises).
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0; 4];
-    let (ac, bc) = (a.chunks_exact(4), b.chunks_exact(4));
-    let tail: f64 = ac
-        .remainder()
-        .iter()
-        .zip(bc.remainder())
-        .map(|(x, y)| x * y)
-        .sum();
-    for (x, y) in ac.zip(bc) {
-        for k in 0..4 {
-            acc[k] += x[k] * y[k];
-        }
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
-}
-
-/// (aᵀb, aᵀa) in one pass (four partial sums each).
-fn dot_and_norm2(a: &[f64], b: &[f64]) -> (f64, f64) {
-    let (mut ab, mut aa) = ([0.0; 4], [0.0; 4]);
-    let (ac, bc) = (a.chunks_exact(4), b.chunks_exact(4));
-    let (mut tab, mut taa) = (0.0, 0.0);
-    for (x, y) in ac.remainder().iter().zip(bc.remainder()) {
-        tab += x * y;
-        taa += x * x;
-    }
-    for (x, y) in ac.zip(bc) {
-        for k in 0..4 {
-            ab[k] += x[k] * y[k];
-            aa[k] += x[k] * x[k];
-        }
-    }
-    (
-        (ab[0] + ab[1]) + (ab[2] + ab[3]) + tab,
-        (aa[0] + aa[1]) + (aa[2] + aa[3]) + taa,
-    )
-}
-
-/// y ← y + αx.
-fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
-    for (yi, xi) in y.iter_mut().zip(x) {
-        *yi += alpha * xi;
-    }
-}
-
 /// Solve R₁₁w = b in place for the leading q × q upper triangle of R (q = b.len()), by columns:
 /// w_c = b_c / R_cc, then b₀..c ← b₀..c − w_c·R₀..c,c, each column one contiguous slice.
+#[inline(always)]
 fn upper_solve_in_place(r: &DMatrix<f64>, b: &mut [f64]) {
     let n = r.nrows();
     let rs = r.as_slice();
@@ -617,6 +633,7 @@ fn upper_solve_in_place(r: &DMatrix<f64>, b: &mut [f64]) {
 }
 
 /// Make d = Jᵀn_p zero below position q by rotations of J's columns, and append d[0..=q] to R.
+#[inline(always)]
 fn add_constraint(
     (j, jg): (&mut DMatrix<f64>, &mut [f64]),
     r: &mut DMatrix<f64>,
@@ -640,6 +657,7 @@ fn add_constraint(
 
 /// Remove active column l from R (q columns) and restore its triangle by rotations of rows,
 /// mirrored on J's columns.
+#[inline(always)]
 fn drop_constraint(
     (j, jg): (&mut DMatrix<f64>, &mut [f64]),
     r: &mut DMatrix<f64>,
@@ -748,17 +766,26 @@ mod tests {
         for trial in 0..200 {
             let n = 2 + trial % 9;
             let m = 3 * n + trial % 7;
-            let a = DMatrix::from_fn(n, n, |_, _| lcg(&mut st));
-            let h = &a * a.transpose() + DMatrix::identity(n, n) * 0.1;
-            let g = DVector::from_fn(n, |_, _| 5.0 * lcg(&mut st));
-            let ct = DMatrix::from_fn(n, m, |_, _| lcg(&mut st));
-            // feasible by construction: the origin satisfies every row
-            let d = DVector::from_fn(m, |_, _| 0.1 + lcg(&mut st).abs());
+            let (h, g, ct, d) = feasible_problem(&mut st, n, m);
             let s = solve(&h, &g, &ct, &d, 1000);
             assert_eq!(s.status, DasStatus::Solved, "trial {trial}");
             let res = kkt_residual(&h, &g, &ct, &d, &s);
             assert!(res < 1e-8, "trial {trial}: KKT residual {res}");
         }
+    }
+
+    /// A random strictly convex QP with n variables and m rows that the origin satisfies.
+    fn feasible_problem(
+        st: &mut u64,
+        n: usize,
+        m: usize,
+    ) -> (DMatrix<f64>, DVector<f64>, DMatrix<f64>, DVector<f64>) {
+        let a = DMatrix::from_fn(n, n, |_, _| lcg(st));
+        let h = &a * a.transpose() + DMatrix::identity(n, n) * 0.1;
+        let g = DVector::from_fn(n, |_, _| 5.0 * lcg(st));
+        let ct = DMatrix::from_fn(n, m, |_, _| lcg(st));
+        let d = DVector::from_fn(m, |_, _| 0.1 + lcg(st).abs());
+        (h, g, ct, d)
     }
 
     #[test]
@@ -768,11 +795,7 @@ mod tests {
         for trial in 0..200 {
             let n = 3 + trial % 8;
             let m = 4 * n;
-            let a = DMatrix::from_fn(n, n, |_, _| lcg(&mut st));
-            let h = &a * a.transpose() + DMatrix::identity(n, n) * 0.1;
-            let g = DVector::from_fn(n, |_, _| 5.0 * lcg(&mut st));
-            let ct = DMatrix::from_fn(n, m, |_, _| lcg(&mut st));
-            let d = DVector::from_fn(m, |_, _| 0.1 + lcg(&mut st).abs());
+            let (h, g, ct, d) = feasible_problem(&mut st, n, m);
             let cold = solve(&h, &g, &ct, &d, 1000);
             assert_eq!(cold.status, DasStatus::Solved);
             let right: Vec<usize> = cold.active.iter().map(|a| a.0).collect();
@@ -793,6 +816,25 @@ mod tests {
         }
         // replaying the right active set costs one change per row, the cold solve at least that
         assert!(saved > 100, "the right guess should save changes: {saved}");
+    }
+
+    #[test]
+    fn the_copy_compiled_for_avx2_gives_the_same_bits() {
+        // the dispatching entry point runs the AVX2 copy where the processor has it; the
+        // portable body must agree with it exactly (no fused multiply-adds, same order)
+        let mut st = 5u64;
+        for trial in 0..100 {
+            let n = 3 + trial % 30;
+            let m = 5 * n;
+            let (h, g, ct, d) = feasible_problem(&mut st, n, m);
+            let guess: Vec<usize> = (0..m).step_by(7).collect();
+            for start in [&[][..], &guess[..]] {
+                let dispatched = solve_from(&h, &g, &ct, &d, None, start, 1000);
+                let portable = solve_from_portable(&h, &g, &ct, &d, None, start, 1000);
+                assert_eq!(dispatched.status, DasStatus::Solved, "trial {trial}");
+                assert_eq!(dispatched, portable, "trial {trial}");
+            }
+        }
     }
 
     #[test]

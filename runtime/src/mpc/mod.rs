@@ -1,8 +1,8 @@
 //! The nominal NMPC (37) of the paper on the tightened sets of a tube set file, solved by
 //! sequential quadratic programming (SPEC §11). Each QP is solved, by default, condensed onto
-//! the input increments by a dual active-set method ([`QpSolver::DualActiveSet`], checked
-//! against its KKT conditions, with Clarabel on the sparse form below as its safety net in the
-//! same step), or by Clarabel alone ([`QpSolver::Clarabel`]).
+//! the input increments by a dual active-set method ([`QpSolver::DualActiveSet`]; the QP whose
+//! solution a step returns is checked against its KKT conditions, with Clarabel on the sparse
+//! form below as its safety net in the same step), or by Clarabel alone ([`QpSolver::Clarabel`]).
 //!
 //! The sparse form:
 //! Decision variables are the blocked input increments Δv_j (Δu held constant over blocks of
@@ -22,10 +22,12 @@ mod condensed;
 mod controller;
 mod dual_active_set;
 mod error;
+mod kernels;
 mod obstacle;
 mod problem;
 mod qp;
 mod settings;
+mod wide;
 
 pub use condensed::CondensedQp;
 pub use controller::{Mpc, Plan, PlanStatus};
