@@ -66,12 +66,13 @@ pub struct Mpc {
 }
 
 /// The SQP step's size: the largest change of an input increment between the iterate `z`
-/// and a QP's solution `znew` (both in the layout z = (Δv, ε); ε is not an input).
+/// and a QP's solution `znew` (both in the layout z = (Δv, ε); ε is not an input). NaN if
+/// any change is NaN, so that such a step never counts as converged (`f64::max` would drop it).
 fn input_step(znew: &[f64], z: &DVector<f64>) -> f64 {
     let n = z.len();
     (0..n - 1)
         .map(|i| (znew[i] - z[i]).abs())
-        .fold(0.0, f64::max)
+        .fold(0.0, |m, d| if d > m || d.is_nan() { d } else { m })
 }
 
 fn finite(xs: &[f64]) -> bool {

@@ -149,13 +149,15 @@ impl<'a> State<'a> {
     #[inline(always)]
     fn reset(&mut self) {
         self.j.copy_from(&self.j0);
-        // x = −H⁻¹g = −L⁻ᵀ(L⁻¹g) = −J₀(J₀ᵀg), from the products already at hand
+        // x = −H⁻¹g = −L⁻ᵀ(L⁻¹g) = −J₀(J₀ᵀg), from the products already at hand; J₀ = L⁻ᵀ is
+        // upper triangular, so column c is zero below row c
         let (n, j0, g) = (self.x.len(), self.j0.as_slice(), self.g.as_slice());
         let x = self.x.as_mut_slice();
         x.fill(0.0);
         for (c, jgc) in self.jg.iter_mut().enumerate() {
-            *jgc = dot(&j0[c * n..(c + 1) * n], g);
-            axpy(-*jgc, &j0[c * n..(c + 1) * n], x);
+            let column = &j0[c * n..=c * n + c];
+            *jgc = dot(column, &g[..=c]);
+            axpy(-*jgc, column, &mut x[..=c]);
         }
         self.r.fill(0.0);
         for &i in &self.active {
