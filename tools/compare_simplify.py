@@ -9,7 +9,7 @@ within TOL * scale (two-sided Hausdorff) of the exact polytope and prints one JS
 
 Cases (seeded numpy.random.default_rng, the seed printed): Gaussian points (std 1 per axis),
 6-D 120 (the headline), 6-D 60, 5-D 60, 4-D 40 (--quick: the 4-D and 5-D ones only; --sweep:
-6-D with 15, 20, 25, 30, 40, 60, 90 and 120 points, the seed the point count but for 60 and 120).  Rows:
+6-D with 7 to 15, 20, 25, 30, 40, 60, 90 and 120 points, the seed the point count but for 60 and 120).  Rows:
 scipy.spatial.ConvexHull(points).equations [a, c] (a x + c <= 0), as a x <= b with b = -c,
 every number of a and b rounded to 9 significant digits ('%.9g'), triangulated pieces kept
 (not deduplicated).  Written as tubesynth-polytope JSON ({"dim", "h": {"a", "b"}}).
@@ -102,7 +102,7 @@ DEFAULT_TIMING_BIN = os.path.join(ROOT, "target", "release", "examples", "polyto
 # name -> (dim, points, seed); seed 10 gives 3673 rows for the headline case (the issue: ~3650)
 CASES = {"6d_120": (6, 120, 10), "6d_60": (6, 60, 1), "5d_60": (5, 60, 2), "4d_40": (4, 40, 3)}
 # the 6-D sweep of docs/performance.md ("up to 120 points"), only with --cases or --sweep
-SWEEP = {f"6d_{m}": (6, m, m) for m in (15, 20, 25, 30, 40, 90)}
+SWEEP = {f"6d_{m}": (6, m, m) for m in (7, 8, 9, 10, 11, 12, 13, 14, 15, 20, 25, 30, 40, 90)}
 QUICK = ("5d_60", "4d_40")
 HEADLINE = "6d_120"
 DIGITS = 9
@@ -451,7 +451,7 @@ def main():
     ap.add_argument("--quick", action="store_true", help=f"only the cases {', '.join(QUICK)}")
     ap.add_argument("--cases", help=f"comma-separated subset of {', '.join(list(CASES) + list(SWEEP))}")
     ap.add_argument("--sweep", action="store_true",
-                    help="the 6-D hulls of 15 to 120 points (seed = the point count; 60 and 120 as in CASES)")
+                    help="the 6-D hulls of 7 to 120 points (seed = the point count; 60 and 120 as in CASES)")
     ap.add_argument("--seed", type=int, help="one seed for every case instead of the fixed per-case seeds")
     ap.add_argument("--reps", type=int, help=f"repetitions (default 1 for {HEADLINE}, 3 otherwise)")
     ap.add_argument("--max-rep-s", type=float, default=60.0, help="stop repeating after a run this long")

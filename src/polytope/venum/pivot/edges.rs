@@ -102,8 +102,25 @@ pub(super) fn edges_at(rows: &Rows, act: &[usize]) -> Result<Edges> {
 
 /// A fresh double-double factorisation of a simple vertex's rows at least every this many
 /// vertices along a walk: the pivot update of the edge directions ([`pivot_edges`]) is exact
-/// up to double-double rounding, which a chain of updates would accumulate.
-pub(super) const PIVOTS_PER_FACTORISATION: usize = 8;
+/// up to double-double rounding, which a chain of updates accumulates.
+///
+/// What the chain accumulates is the residual of the directions on their rows,
+/// |aᵣ·dᵢ + δᵣᵢ| / (‖aᵣ‖‖dᵢ‖). A fresh factorisation leaves it below 1e-31. A pivot with a
+/// large multiplier a_k·dᵢ / a_k·d_j cancels digits: one or two pivots take it to 1e-24 to
+/// 2e-23 on rounded 6-D hulls, and later ones add 2e-23 to 4e-23 each. The worst measured
+/// on the rounded hulls of 10 to 120 random points in 6-D, 60 in 5-D and 150 in 4-D, at any
+/// age up to the walk's depth of 30 pivots, was 5.7e-22: more than three orders below
+/// [`PIVOT_ACTIVE_TOL`], to which a vertex found along a pivoted direction is checked anyway
+/// (a failed check ends the chain, see `walk_from`). A worst-case bound tracked through the
+/// pivots is no use here: it multiplies by the multipliers and passed 1e-12 within four
+/// pivots on the 6-D and 5-D hulls, while the true residual stayed near 1e-23. The test
+/// `pivoted_directions_keep_a_small_residual` checks 1e-20 on the fixtures' walks.
+///
+/// At 8, a fifth of the walk's vertices on the 6-D hulls of 10 to 12 points paid for two
+/// factorisations (the far end's basic solution, then its edges): the walk is breadth-first,
+/// a vertex's age is its depth, and the walks of 10 to 15 points are 12 to 17 pivots deep.
+/// At 16 the conversions of the hulls of 9 to 13 points took 0.72–0.83 of the time (paired).
+pub(super) const PIVOTS_PER_FACTORISATION: usize = 32;
 
 /// The edges at the simple vertex reached from a simple vertex along its edge `j`, stopped by
 /// row `k`: the simplex method's update of −B⁻¹'s columns when row k replaces the row that

@@ -108,7 +108,13 @@ pub(in crate::polytope::venum) fn pivot_vertices(
 /// The walk from the interior point c, taking `batch` queued vertices per round.
 fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRows> {
     let start = first_vertex(rows, c)?;
-    let threads = rayon::current_num_threads().max(1);
+    // (asking rayon for its thread count starts its pool: a serial walk never does, which a
+    // process converting a small set saves two thread starts by)
+    let threads = if batch > 1 {
+        rayon::current_num_threads().max(1)
+    } else {
+        1
+    };
     let mut known = Known::new(rows.q, rows.scale, if batch > 1 { threads } else { 1 });
     let mut queue = VecDeque::new();
     let (act, start_slacks) = rows
@@ -243,6 +249,10 @@ fn walk_from(
         Some(e) => e,
         None => (edges_at(rows, known.active(v))?, 0),
     };
+    #[cfg(test)]
+    if age > 0 {
+        tests::record_residual(rows, known.active(v), &edges, age);
+    }
     let simple = known.active(v).len() == rows.q && edges.len() == rows.q && edges.all_exact();
     // the edges to walk: all but the one back to the vertex this one was reached from and
     // those whose far end is known by its rows
@@ -374,8 +384,10 @@ fn walk_from(
                     Scratch::recycle(spare, sl);
                     continue;
                 }
-                let pivot = young && act == *key;
-                (y, act, sl, pivot)
+                // no pivot: when the chained point x0 + t·d failed its test, the rows were
+                // right but the pivoted direction may have drifted, and a fresh
+                // factorisation of this vertex's edges starts a new chain
+                (y, act, sl, false)
             }
         };
         // (a pivot leaves a simple vertex along an exact edge, whose aₖ·d the walk has)
@@ -407,6 +419,51 @@ fn walk_from(
 mod tests {
     use super::*;
     use crate::polytope::venum::centre::interior_point;
+    use std::sync::Mutex;
+
+    /// The worst residual |aᵣ·dᵢ + δᵣᵢ| / (‖aᵣ‖‖dᵢ‖_∞) of pivoted directions met by any walk
+    /// of this test binary, how many vertices were checked, and the oldest chain seen.
+    static PIVOTED: Mutex<(f64, usize, usize)> = Mutex::new((0.0, 0, 0));
+
+    /// Called by `walk_from` on every vertex whose edges a pivot gave.
+    pub(super) fn record_residual(rows: &Rows, act: &[usize], edges: &Edges, age: usize) {
+        let mut worst = 0.0_f64;
+        for j in 0..edges.len() {
+            let Some(d) = edges.exact(j) else { continue };
+            let dn = d.iter().fold(0.0_f64, |m, x| m.max(x.hi.abs()));
+            for &r in act {
+                let mut t = rows.dot(r, d);
+                if !edges.basis(j).contains(&r) {
+                    t += Dd::from(1.0);
+                }
+                worst = worst.max(t.to_f64().abs() / (rows.norm[r] * dn));
+            }
+        }
+        let mut p = PIVOTED.lock().expect("the residual record");
+        *p = (p.0.max(worst), p.1 + 1, p.2.max(age));
+    }
+
+    #[test]
+    fn pivoted_directions_keep_a_small_residual() {
+        // PIVOTS_PER_FACTORISATION rests on this: chains of pivots as long as the walks' own
+        // leave the directions' residual far below PIVOT_ACTIVE_TOL
+        for name in [
+            "rounded_6d_9pts_6001",
+            "rounded_6d_9pts_6013",
+            "rounded_5d_11pts_5015",
+            "rounded_4d_60pts_4000",
+        ] {
+            let (rows, c) = fixture(name);
+            walk_in_batches(&rows, &c, 1).expect("the walk");
+        }
+        let (worst, checked, oldest) = *PIVOTED.lock().expect("the residual record");
+        assert!(checked > 1000, "{checked} pivoted vertices");
+        assert!(oldest >= 8, "the oldest chain is {oldest} pivots");
+        assert!(
+            worst <= 1e-20,
+            "residual {worst:e} after up to {oldest} pivots"
+        );
+    }
 
     /// A rounded fixture's rows (row-major) and an interior point.
     fn fixture(name: &str) -> (Rows, Vec<f64>) {
