@@ -49,12 +49,13 @@
 //! - *The products A·d* for every edge walked from a vertex are formed at once, and shared
 //!   with the slacks found when the vertex was (one pass over the rows each).
 //! - *Pivots.* At a simple vertex reached from a simple one, the edge directions come from
-//!   the neighbour's by the simplex method's update in O(q²), and the point x0 + t·d is the
+//!   the neighbour's by the simplex method's update in O(q²), formed only when the vertex
+//!   has an edge left to walk (four in nine have none), and the point x0 + t·d is the
 //!   vertex's coordinates when exactly the walk's rows are active there; a fresh
 //!   factorisation and basic solution at least every [`PIVOTS_PER_FACTORISATION`] pivots
-//!   keep rounding from accumulating along a walk.
+//!   bound the rounding a chain accumulates.
 //!
-//! - *Memory.* A vertex's edges are stored flat ([`Edges`]), the products A·d go into one
+//! - *Memory.* A vertex's edges are stored flat ([`edges::Edges`]), the products A·d go into one
 //!   buffer per walker, and the m slacks of a vertex walked are handed to the next vertex
 //!   found: allocation was a fifth of a rounded 4-D conversion's instructions, and the 6-D
 //!   walk of 1513 rows takes 0.85 of the time without those allocations. What the walk
@@ -84,7 +85,7 @@ use std::hash::Hasher;
 mod edges;
 mod known;
 mod walk;
-use edges::{edge_line, edges_at, pivot_edges, Edges, PIVOTS_PER_FACTORISATION};
+use edges::{edge_line, edges_at, Pivot, PIVOTS_PER_FACTORISATION};
 pub(super) use walk::pivot_vertices;
 
 /// A row is active at a point when its slack is at most this, relative to the row's norm and

@@ -3,7 +3,7 @@
 //!
 //! At a simple vertex (q active rows B) the edges leave along the columns of −B⁻¹; at one
 //! reached from a simple vertex they follow from the neighbour's by the simplex method's
-//! update ([`pivot_edges`]); at a degenerate vertex they are the extreme rays of the active
+//! update ([`Pivot`]); at a degenerate vertex they are the extreme rays of the active
 //! rows' cone, exactly over (q − 1)-subsets when there are few, else through the cone's
 //! section one dimension lower.
 //!
@@ -101,7 +101,7 @@ pub(super) fn edges_at(rows: &Rows, act: &[usize]) -> Result<Edges> {
 }
 
 /// A fresh double-double factorisation of a simple vertex's rows at least every this many
-/// vertices along a walk: the pivot update of the edge directions ([`pivot_edges`]) is exact
+/// vertices along a walk: the pivot update of the edge directions ([`Pivot`]) is exact
 /// up to double-double rounding, which a chain of updates accumulates.
 ///
 /// What the chain accumulates is the residual of the directions on their rows,
@@ -128,60 +128,79 @@ pub(super) const PIVOTS_PER_FACTORISATION: usize = 32;
 /// dᵢ' = dᵢ − (a_k·dᵢ / a_k·d_j) d_j keeps aᵣ·dᵢ' = −δᵣᵢ on the new rows; the edge back along
 /// d_j becomes −d_j / a_k·d_j on edge j's rows. O(q²) double-double operations
 /// instead of a q × q factorisation and q solves. `alpha` is a_k·d_j (the ratio test has it).
-/// None when a_k·d_j is not positive (the row
-/// did not stop the move, so the rows are not what the walk assumed).
-pub(super) fn pivot_edges(
-    rows: &Rows,
-    edges: &Edges,
-    j: usize,
-    k: usize,
-    alpha: Dd,
-) -> Option<Edges> {
-    let dj = edges.exact(j)?;
-    if !alpha.gt(0.0) {
-        return None;
-    }
-    let q = rows.q;
-    let mut out = Edges::new(q, true, edges.len());
-    // one division: the reciprocal's rounding (a few units of 2⁻¹⁰⁶) is the quotients'
-    let inv = Dd::from(1.0).div(alpha);
-    // the edge back (it leaves row k): −d_j / a_k·d_j on the rows of edge j. The walk skips
-    // it, but a complete set of q edges is what the next pivot starts from
-    out.basis.extend_from_slice(edges.basis(j));
-    out.directions.extend(dj.iter().map(|&b| -(b * inv)));
-    out.n += 1;
-    for i in 0..edges.len() {
-        if i == j {
-            continue;
-        }
-        let di = edges.exact(i)?;
-        let f = rows.dot(k, di) * inv;
-        out.directions
-            .extend(di.iter().zip(dj).map(|(&a, &b)| a - f * b));
-        // the edge keeps the rows of the old one except the row edge j left, plus k
-        let left = edges
-            .basis(i)
-            .iter()
-            .copied()
-            .find(|r| !edges.basis(j).contains(r));
-        let start = out.basis.len();
-        let mut placed = false;
-        for r in edges.basis(i).iter().copied().filter(|&r| Some(r) != left) {
-            if !placed && k <= r {
-                out.basis.push(k);
-                placed = true;
-            }
-            out.basis.push(r);
-        }
-        if !placed {
-            out.basis.push(k);
-        }
-        if out.basis.len() - start != q - 1 {
+///
+/// The update is taken lazily: a found vertex keeps its neighbour's edges and the pivot
+/// ([`Pivot`]), its walk first forms only the edges' rows ([`Pivot::bases`]), which tell the
+/// edges to known vertices, and pays for the directions ([`Pivot::directions`]) only when an
+/// edge is left to walk. On the rounded 6-D hulls 42–45 % of the vertices walk none.
+pub(super) struct Pivot {
+    /// The neighbour's edges, shared by every vertex found from it.
+    pub(super) from: std::sync::Arc<Edges>,
+    /// The neighbour's edge that led here.
+    pub(super) j: usize,
+    /// The row that stopped it.
+    pub(super) k: usize,
+    /// a_k·d_j.
+    pub(super) alpha: Dd,
+}
+
+impl Pivot {
+    /// The edges' rows, without their directions (to be filled by [`Self::directions`]); None
+    /// when the pivot does not apply: a_k·d_j not positive (the row did not stop the move, so
+    /// the rows are not what the walk assumed), or edges without exact directions.
+    pub(super) fn bases(&self) -> Option<Edges> {
+        let (edges, j, k) = (&*self.from, self.j, self.k);
+        if !edges.all_exact() || j >= edges.len() || !self.alpha.gt(0.0) {
             return None;
         }
+        let q = edges.q;
+        let mut out = Edges::new(q, true, edges.len());
+        // the edge back (it leaves row k) on the rows of edge j: the walk skips it, but a
+        // complete set of q edges is what the next pivot starts from
+        out.basis.extend_from_slice(edges.basis(j));
         out.n += 1;
+        for i in (0..edges.len()).filter(|&i| i != j) {
+            // the edge keeps the rows of the old one except the row edge j left, plus k
+            let left = edges
+                .basis(i)
+                .iter()
+                .copied()
+                .find(|r| !edges.basis(j).contains(r));
+            let start = out.basis.len();
+            let mut placed = false;
+            for r in edges.basis(i).iter().copied().filter(|&r| Some(r) != left) {
+                if !placed && k <= r {
+                    out.basis.push(k);
+                    placed = true;
+                }
+                out.basis.push(r);
+            }
+            if !placed {
+                out.basis.push(k);
+            }
+            if out.basis.len() - start != q - 1 {
+                return None;
+            }
+            out.n += 1;
+        }
+        Some(out)
     }
-    Some(out)
+
+    /// The exact directions of the edges `out` that [`Self::bases`] gave, in its order.
+    pub(super) fn directions(&self, rows: &Rows, out: &mut Edges) {
+        let (edges, j) = (&*self.from, self.j);
+        let dj = edges.exact(j).expect("a pivot's edges are exact");
+        // one division: the reciprocal's rounding (a few units of 2⁻¹⁰⁶) is the quotients'
+        let inv = Dd::from(1.0).div(self.alpha);
+        out.directions.clear();
+        out.directions.extend(dj.iter().map(|&b| -(b * inv)));
+        for i in (0..edges.len()).filter(|&i| i != j) {
+            let di = edges.exact(i).expect("a pivot's edges are exact");
+            let f = rows.dot(self.k, di) * inv;
+            out.directions
+                .extend(di.iter().zip(dj).map(|(&a, &b)| a - f * b));
+        }
+    }
 }
 
 /// The extreme rays of {d : aᵢ·d ≤ 0, i ∈ act} by brute force over the (q − 1)-subsets of

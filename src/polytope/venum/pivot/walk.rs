@@ -39,9 +39,9 @@ struct Leaving {
     /// Whether the slacks of the vertices found are to be kept (dropped by the walker
     /// otherwise, not by the serial commit); set when the vertex leaves the queue.
     keep_slacks: bool,
-    /// Its edges, when a pivot from the neighbour's gave them, with the number of pivots
-    /// since a fresh factorisation.
-    inherited: Option<(Edges, usize)>,
+    /// The pivot from the neighbour's edges that gives its own, when there is one, with the
+    /// number of pivots since a fresh factorisation.
+    inherited: Option<(Pivot, usize)>,
     /// The sorted rows of the edge it was reached by: that edge leads back to a known vertex
     /// and is not walked again.
     back: Option<Vec<usize>>,
@@ -53,7 +53,7 @@ struct Found {
     y: Vec<Dd>,
     act: Vec<usize>,
     slacks: Option<Vec<(f64, f64)>>,
-    pivoted: Option<(Edges, usize)>,
+    pivoted: Option<(Pivot, usize)>,
     came_by: Vec<usize>,
 }
 
@@ -245,14 +245,13 @@ fn walk_from(
         slacks: mut slack_at_v,
     } = leaving;
     let vert = known.vertex(v);
-    let (edges, age) = match inherited {
-        Some(e) => e,
-        None => (edges_at(rows, known.active(v))?, 0),
+    // a pivot gives the edges' rows first: their directions are formed below only when an
+    // edge is left to walk
+    let (mut edges, age, pending) = match inherited.and_then(|(p, age)| Some((p.bases()?, age, p)))
+    {
+        Some((e, age, p)) => (e, age, Some(p)),
+        None => (edges_at(rows, known.active(v))?, 0, None),
     };
-    #[cfg(test)]
-    if age > 0 {
-        tests::record_residual(rows, known.active(v), &edges, age);
-    }
     let simple = known.active(v).len() == rows.q && edges.len() == rows.q && edges.all_exact();
     // the edges to walk: all but the one back to the vertex this one was reached from and
     // those whose far end is known by its rows
@@ -276,6 +275,21 @@ fn walk_from(
                 local.is_empty() || local.far_end(edges.basis(j)).is_none()
             }),
     );
+    if walked.is_empty() {
+        if let Some(sl) = slack_at_v {
+            Scratch::recycle(spare, sl);
+        }
+        return Ok(());
+    }
+    if let Some(p) = &pending {
+        p.directions(rows, &mut edges);
+    }
+    #[cfg(test)]
+    if age > 0 {
+        tests::record_residual(rows, known.active(v), &edges, age);
+    }
+    // the vertices found along its edges pivot from them
+    let edges = std::sync::Arc::new(edges);
     // A·d for every exact direction walked, at once, before any ratio test: the rows are
     // read once per vertex instead of once per edge
     exact.clear();
@@ -391,10 +405,15 @@ fn walk_from(
             }
         };
         // (a pivot leaves a simple vertex along an exact edge, whose aₖ·d the walk has)
-        let pivoted = alpha
-            .filter(|_| pivot)
-            .and_then(|alpha| pivot_edges(rows, &edges, j, entering, alpha))
-            .map(|e| (e, age + 1));
+        let pivoted = alpha.filter(|_| pivot).map(|alpha| {
+            let p = Pivot {
+                from: std::sync::Arc::clone(&edges),
+                j,
+                k: entering,
+                alpha,
+            };
+            (p, age + 1)
+        });
         let slacks = if keep_slacks {
             Some(y_slacks)
         } else {
@@ -426,7 +445,12 @@ mod tests {
     static PIVOTED: Mutex<(f64, usize, usize)> = Mutex::new((0.0, 0, 0));
 
     /// Called by `walk_from` on every vertex whose edges a pivot gave.
-    pub(super) fn record_residual(rows: &Rows, act: &[usize], edges: &Edges, age: usize) {
+    pub(super) fn record_residual(
+        rows: &Rows,
+        act: &[usize],
+        edges: &super::super::edges::Edges,
+        age: usize,
+    ) {
         let mut worst = 0.0_f64;
         for j in 0..edges.len() {
             let Some(d) = edges.exact(j) else { continue };
