@@ -159,16 +159,21 @@ impl Pivot {
         // complete set of q edges is what the next pivot starts from
         out.basis.extend_from_slice(edges.basis(j));
         out.n += 1;
+        let bj = edges.basis(j);
         for i in (0..edges.len()).filter(|&i| i != j) {
-            // the edge keeps the rows of the old one except the row edge j left, plus k
-            let left = edges
-                .basis(i)
-                .iter()
-                .copied()
-                .find(|r| !edges.basis(j).contains(r));
+            // the edge keeps the rows of the old one except the row edge j left, plus k: the
+            // first of its rows not on edge j (both sorted: one merge, not a search per row)
+            let bi = edges.basis(i);
+            let mut at = 0;
+            let left = bi.iter().copied().find(|&r| {
+                while at < bj.len() && bj[at] < r {
+                    at += 1;
+                }
+                at == bj.len() || bj[at] != r
+            });
             let start = out.basis.len();
             let mut placed = false;
-            for r in edges.basis(i).iter().copied().filter(|&r| Some(r) != left) {
+            for r in bi.iter().copied().filter(|&r| Some(r) != left) {
                 if !placed && k <= r {
                     out.basis.push(k);
                     placed = true;
