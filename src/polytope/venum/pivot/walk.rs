@@ -4,11 +4,11 @@
 //! Each queued vertex's edges are walked against what is known (`Known`): its far ends that
 //! are new are returned, not inserted, and a serial commit in queue order inserts them,
 //! dropping any found twice. A single vertex per round is the serial walk. On large inputs
-//! (rows × q² at least [`PARALLEL_WORK`], and more than one rayon thread; `RAYON_NUM_THREADS`
-//! sets their number) a round takes [`BATCH`] vertices, cuts them into one
-//! contiguous chunk per thread, and each chunk is walked in order, aware of its own finds
-//! (`Overlay`), so that only the chunks' finds of each other are walked twice (about 4 % more
-//! walks on the 6-D rounded hulls). The commit order is the queue order and a vertex is kept
+//! (rows × q² at least [`PARALLEL_WORK`], or [`PARALLEL_WORK_6D`] from 6-D on, and more than
+//! one rayon thread; `RAYON_NUM_THREADS` sets their number) a round takes [`BATCH`] vertices,
+//! cuts them into one contiguous chunk per thread, and each chunk is walked in order, aware
+//! of its own finds (`Overlay`), so that only the chunks' finds of each other are walked
+//! twice (about 4 % more walks on the 6-D rounded hulls). The commit order is the queue order and a vertex is kept
 //! from its first finder, as in the serial walk, so the answer is the same, bit for bit,
 //! whatever the number of threads.
 
@@ -26,6 +26,14 @@ use super::*;
 /// Every rounded fixture of `tools/compare_polytope.py` stays serial. (It was rows × q ≥ 1024,
 /// which left the 15-point 6-D hull serial, and before that 4096.)
 const PARALLEL_WORK: usize = 4096;
+
+/// [`PARALLEL_WORK`] in 6-D and above, where a vertex's double-double pivot makes even a walk
+/// of few rows cost 3–5 µs a vertex. Paired against 4096, in-process, once the pivots no longer
+/// refactorised every 8 vertices: the rounded 6-D hulls of 10 to 13 points (46 to 100 rows,
+/// rows × q² 1656 to 3600) 0.83–0.93 of the time; 9 points (1008) stay serial, where batches
+/// were 1.11 of it, and so do the 4-D and 5-D walks below 4096 (a random 4-D hull of 60
+/// points, 163 rows, and one of 15 points in 5-D, 98 rows, were 1.38 and 1.24 in batches).
+const PARALLEL_WORK_6D: usize = 1536;
 
 /// Vertices taken from the queue at once when the walk runs in parallel. Their edges are
 /// walked against what was known when the batch began, so an edge between two of them may be
@@ -97,7 +105,12 @@ pub(in crate::polytope::venum) fn pivot_vertices(
 ) -> Result<VerticesAndRows> {
     // (one thread gains nothing from batches, and would walk some edges twice)
     let work = rows.len() * rows.q * rows.q;
-    let batch = if work >= PARALLEL_WORK && rayon::current_num_threads() > 1 {
+    let threshold = if rows.q >= 6 {
+        PARALLEL_WORK_6D
+    } else {
+        PARALLEL_WORK
+    };
+    let batch = if work >= threshold && rayon::current_num_threads() > 1 {
         BATCH
     } else {
         1
