@@ -8,9 +8,9 @@
 //! one rayon thread; `RAYON_NUM_THREADS` sets their number) a round takes [`BATCH`] vertices,
 //! cuts them into one contiguous chunk per thread, and each chunk is walked in order, aware
 //! of its own finds (`Overlay`), so that only the chunks' finds of each other are walked
-//! twice (about 4 % more walks on the 6-D rounded hulls). The commit order is the queue order and a vertex is kept
-//! from its first finder, as in the serial walk, so the answer is the same, bit for bit,
-//! whatever the number of threads.
+//! twice (about 4 % more walks on the 6-D rounded hulls). The commit order is the queue order
+//! and a vertex is kept from its first finder, as in the serial walk, so the answer is the
+//! same, bit for bit, whatever the number of threads.
 
 use super::known::{Known, Overlay};
 use super::*;
@@ -121,14 +121,14 @@ pub(in crate::polytope::venum) fn pivot_vertices(
 /// The walk from the interior point c, taking `batch` queued vertices per round.
 fn walk_in_batches(rows: &Rows, c: &[f64], batch: usize) -> Result<VerticesAndRows> {
     let start = first_vertex(rows, c)?;
-    // (asking rayon for its thread count starts its pool: a serial walk never does, which a
-    // process converting a small set saves two thread starts by)
+    // (asking rayon for its thread count starts its pool; a serial walk does not ask, which
+    // spares a process that converts a small set two thread starts)
     let threads = if batch > 1 {
         rayon::current_num_threads().max(1)
     } else {
         1
     };
-    let mut known = Known::new(rows.q, rows.scale, if batch > 1 { threads } else { 1 });
+    let mut known = Known::new(rows.q, rows.scale, threads);
     let mut queue = VecDeque::new();
     let (act, start_slacks) = rows
         .active_if_feasible(&start)
