@@ -50,7 +50,7 @@
 //!   with the slacks found when the vertex was (one pass over the rows each).
 //! - *Pivots.* At a simple vertex reached from a simple one, the edge directions come from
 //!   the neighbour's by the simplex method's update in O(q²), formed only when the vertex
-//!   has an edge left to walk (four in nine have none), and the point x0 + t·d is the
+//!   has an edge left to walk (two in five have none), and the point x0 + t·d is the
 //!   vertex's coordinates when exactly the walk's rows are active there; a fresh
 //!   factorisation and basic solution at least every [`PIVOTS_PER_FACTORISATION`] pivots
 //!   bound the rounding a chain accumulates.

@@ -132,7 +132,8 @@ pub(super) const PIVOTS_PER_FACTORISATION: usize = 32;
 /// The update is taken lazily: a found vertex keeps its neighbour's edges and the pivot
 /// ([`Pivot`]), its walk first forms only the edges' rows ([`Pivot::bases`]), which tell the
 /// edges to known vertices, and pays for the directions ([`Pivot::directions`]) only when an
-/// edge is left to walk. On the rounded 6-D hulls 42–45 % of the vertices walk none.
+/// edge is left to walk. On the rounded 6-D hulls 41–45 % of the vertices walk none
+/// (8 to 13 points).
 pub(super) struct Pivot {
     /// The neighbour's edges, shared by every vertex found from it.
     pub(super) from: std::sync::Arc<Edges>,
